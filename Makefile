@@ -1,0 +1,75 @@
+# Two commands a user needs: `make demo` and `make test`. Both install what is missing first.
+SHELL := /bin/bash
+.ONESHELL:
+.SHELLFLAGS := -eo pipefail -c
+
+PYTHON ?= python3
+JOBS ?= $(shell nproc)
+BUILD ?= build/release
+ASAN_BUILD ?= build/asan
+PREFIX ?= $(CURDIR)/build/install
+WERROR := $(if $(CI),ON,OFF)
+
+APT_PACKAGES := build-essential cmake ninja-build libeigen3-dev catch2 liburdfdom-dev libmujoco-dev \
+                pybind11-dev liborocos-kdl-dev libbenchmark-dev libqhull-dev libgl-dev libopengl-dev
+SUDO := $(if $(filter 0,$(shell id -u)),,sudo)
+
+.PHONY: all deps build test test-cpp test-asan test-python test-consumer test-wheel demo format clean
+
+all: build
+
+deps:
+	@missing=$$(for p in $(APT_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "ok installed" || echo $$p; done)
+	if [ -n "$$missing" ]; then
+	  echo "installing Debian packages: $$missing"
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing
+	fi
+	if $(PYTHON) -m pip install --dry-run --disable-pip-version-check -r tests/requirements.txt 2>/dev/null | grep -q "Would install"; then
+	  $(PYTHON) -m pip install -q --disable-pip-version-check -r tests/requirements.txt
+	fi
+
+build: deps
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DVAMM_WERROR=$(WERROR) \
+	  -DCMAKE_INSTALL_PREFIX=$(PREFIX) -DPython_EXECUTABLE=$$(command -v $(PYTHON)) \
+	  -Dpybind11_DIR=$$($(PYTHON) -m pybind11 --cmakedir)
+	cmake --build $(BUILD) -j $(JOBS)
+
+test-cpp: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+test-python: build
+	PYTHONPATH=$(CURDIR)/$(BUILD)/python VAMM_BUILD_DIR=$(CURDIR)/$(BUILD) $(PYTHON) -m pytest -q tests/python
+
+# The C++ suite again under AddressSanitizer + UndefinedBehaviorSanitizer.
+test-asan: deps
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVAMM_SANITIZE=ON -DVAMM_WERROR=$(WERROR) \
+	  -DVAMM_BUILD_PYTHON=OFF -DVAMM_BUILD_BENCHMARKS=OFF -DVAMM_BUILD_EXAMPLES=OFF
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
+
+# An out-of-tree project built against the installed package, the way firmware includes the core.
+test-consumer: build
+	cmake --install $(BUILD) > /dev/null
+	cmake -S tests/consumer -B build/consumer -G Ninja -DCMAKE_PREFIX_PATH=$(PREFIX) -DCMAKE_BUILD_TYPE=Release
+	cmake --build build/consumer
+	ctest --test-dir build/consumer --output-on-failure
+
+# `pip install .` into a fresh virtual environment, imported from another directory.
+test-wheel: deps
+	rm -rf build/venv && $(PYTHON) -m venv build/venv
+	build/venv/bin/python -m pip install -q --disable-pip-version-check .
+	cd /tmp && $(CURDIR)/build/venv/bin/python -c "import vamm; print('wheel: vamm', vamm.__version__)"
+
+test:
+	@start=$$(date +%s)
+	$(MAKE) --no-print-directory test-cpp test-python test-consumer test-asan test-wheel
+	echo "make test: all passed in $$(( $$(date +%s) - start )) s"
+
+demo: build
+	PYTHONPATH=$(CURDIR)/$(BUILD)/python $(PYTHON) examples/demo.py --build-dir $(BUILD)
+
+format:
+	clang-format -i $$(git ls-files '*.hpp' '*.cpp' '*.h')
+
+clean:
+	rm -rf build

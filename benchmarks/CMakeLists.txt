@@ -1,0 +1,1 @@
+# Benchmark executables are added here.
