@@ -17,11 +17,16 @@ constexpr bool ok(Status status) noexcept { return status == Status::Ok; }
 
 constexpr const char* to_string(Status status) noexcept {
   switch (status) {
-    case Status::Ok: return "ok";
-    case Status::NonFiniteInput: return "non-finite input";
-    case Status::InvalidTimeStep: return "invalid time step";
-    case Status::InvalidConfiguration: return "invalid configuration";
-    case Status::NumericalFailure: return "numerical failure";
+    case Status::Ok:
+      return "ok";
+    case Status::NonFiniteInput:
+      return "non-finite input";
+    case Status::InvalidTimeStep:
+      return "invalid time step";
+    case Status::InvalidConfiguration:
+      return "invalid configuration";
+    case Status::NumericalFailure:
+      return "numerical failure";
   }
   return "unknown";
 }
