@@ -4,12 +4,20 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(Python 3.8 COMPONENTS Interpreter Development.Module REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 
-# One bind_<concept>.cpp per core header; module.cpp calls each.
-set(VAMM_BINDING_SOURCES
-  src/module.cpp
-  src/bind_status.cpp)
+# One src/bind_<concept>.cpp per core header, each defining vamm::python::bind_<concept>(module);
+# bind_all.cpp, generated here, calls them in alphabetical order.
+file(GLOB VAMM_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/bind_*.cpp)
+set(VAMM_BIND_DECLARATIONS "")
+set(VAMM_BIND_CALLS "")
+foreach(source ${VAMM_BINDING_SOURCES})
+  get_filename_component(function ${source} NAME_WE)
+  string(APPEND VAMM_BIND_DECLARATIONS "void ${function}(pybind11::module_& m);\n")
+  string(APPEND VAMM_BIND_CALLS "  ${function}(m);\n")
+endforeach()
+configure_file(src/bind_all.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/bind_all.cpp @ONLY)
 
-pybind11_add_module(_core ${VAMM_BINDING_SOURCES})
+pybind11_add_module(_core src/module.cpp ${CMAKE_CURRENT_BINARY_DIR}/bind_all.cpp ${VAMM_BINDING_SOURCES})
+target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(_core PRIVATE vamm::vamm vamm_warnings)
 if(VAMM_HAVE_URDF)
   target_link_libraries(_core PRIVATE vamm::urdf)
@@ -20,7 +28,7 @@ if(VAMM_HAVE_SIM)
   target_compile_definitions(_core PRIVATE VAMM_HAVE_SIM=1)
 endif()
 
-# A ready-to-import package in the build tree (PYTHONPATH=<build>/python), as the wheel lays it out.
+# A ready-to-import package in the build tree (PYTHONPATH=<build>/python), laid out as the wheel is.
 set(VAMM_PY_STAGE ${PROJECT_BINARY_DIR}/python/vamm)
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${VAMM_PY_STAGE})
 file(GLOB_RECURSE VAMM_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/vamm/*.py)

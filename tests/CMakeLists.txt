@@ -1,13 +1,32 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-# One Catch2 executable per core header, tests/core/test_<name>.cpp, mirroring include/vamm/.
-function(vamm_add_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
-  add_executable(test_${name} ${CMAKE_CURRENT_SOURCE_DIR}/core/test_${name}.cpp)
-  target_link_libraries(test_${name} PRIVATE vamm::vamm vamm_warnings Catch2::Catch2WithMain ${ARG_LIBS})
-  target_compile_definitions(test_${name} PRIVATE VAMM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST)
+# One Catch2 executable per file. tests/core/test_<header>.cpp mirrors include/vamm/<header>.hpp and
+# needs Eigen only (it is also cross-built for firmware targets); tests/integration/ may use urdfdom,
+# MuJoCo and the simulation harness.
+function(vamm_add_test source)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE vamm::vamm vamm_warnings Catch2::Catch2WithMain ${ARGN})
+  target_compile_definitions(${name} PRIVATE VAMM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catch_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_PREFIX "${name}: ")
 endfunction()
 
-vamm_add_test(error)
+file(GLOB VAMM_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/test_*.cpp)
+foreach(source ${VAMM_CORE_TESTS})
+  vamm_add_test(${source})
+endforeach()
+
+set(VAMM_INTEGRATION_LIBS)
+if(VAMM_HAVE_URDF)
+  list(APPEND VAMM_INTEGRATION_LIBS vamm::urdf)
+endif()
+if(VAMM_HAVE_SIM)
+  list(APPEND VAMM_INTEGRATION_LIBS vamm::sim)
+elseif(TARGET mujoco::mujoco)
+  list(APPEND VAMM_INTEGRATION_LIBS mujoco::mujoco)
+endif()
+file(GLOB VAMM_INTEGRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_*.cpp)
+foreach(source ${VAMM_INTEGRATION_TESTS})
+  vamm_add_test(${source} ${VAMM_INTEGRATION_LIBS})
+endforeach()

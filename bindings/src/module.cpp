@@ -1,10 +1,24 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings.hpp"
+#include "vamm/status.hpp"
 #include "vamm/version.hpp"
+
+namespace py = pybind11;
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "vamm: variable admittance control for mobile manipulators (C++ core)";
   m.attr("__version__") = VAMM_VERSION_STRING;
-  vamm::python::bind_status(m);
+
+  // Registered first: every other binding returns it.
+  py::enum_<vamm::Status>(m, "Status", "Result of a hot-path call; anything but OK commanded zero velocity.")
+      .value("OK", vamm::Status::Ok)
+      .value("NON_FINITE_INPUT", vamm::Status::NonFiniteInput)
+      .value("INVALID_TIME_STEP", vamm::Status::InvalidTimeStep)
+      .value("INVALID_CONFIGURATION", vamm::Status::InvalidConfiguration)
+      .value("NUMERICAL_FAILURE", vamm::Status::NumericalFailure)
+      .def("__str__", [](vamm::Status s) { return vamm::to_string(s); })
+      .def_property_readonly("ok", [](vamm::Status s) { return vamm::ok(s); });
+
+  vamm::python::bind_all(m);
 }
