@@ -165,7 +165,11 @@ class DifferentialDriveBase {
     const Coordinates body_rates =
         detail::kinematics_planar_rotation<Scalar>(q_b).transpose().lazyProduct(q_b_dot);
     const Eigen::Matrix<Scalar, kInputs, kInputs> normal = forward.transpose().lazyProduct(forward);
-    return normal.inverse().lazyProduct(forward.transpose().lazyProduct(body_rates));
+    const Inputs projected = forward.transpose().lazyProduct(body_rates);
+    const Scalar determinant = normal(0, 0) * normal(1, 1) - normal(0, 1) * normal(1, 0);
+    return Inputs(normal(1, 1) * projected(0) - normal(0, 1) * projected(1),
+                  normal(0, 0) * projected(1) - normal(1, 0) * projected(0)) /
+           determinant;
   }
 
  private:
