@@ -38,8 +38,11 @@ target_include_directories(vamm INTERFACE
 target_link_libraries(vamm INTERFACE Eigen3::Eigen)
 target_compile_features(vamm INTERFACE cxx_std_17)
 
-# The URDF loader stands apart: urdfdom's headers need exceptions.
-find_package(urdfdom QUIET)
+# The URDF loader stands apart: urdfdom's headers need exceptions. A cross build (firmware targets)
+# takes the core only: the host's urdfdom and MuJoCo libraries are of the wrong architecture.
+if(NOT CMAKE_CROSSCOMPILING)
+  find_package(urdfdom QUIET)
+endif()
 if(urdfdom_FOUND)
   add_library(vamm_urdf INTERFACE)
   add_library(vamm::urdf ALIAS vamm_urdf)
@@ -52,7 +55,7 @@ else()
 endif()
 
 set(VAMM_HAVE_SIM OFF)
-if(VAMM_BUILD_SIM)
+if(VAMM_BUILD_SIM AND NOT CMAKE_CROSSCOMPILING)
   find_package(mujoco 2.2 CONFIG QUIET)
   if(mujoco_FOUND)
     add_subdirectory(sim)

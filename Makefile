@@ -11,10 +11,11 @@ PREFIX ?= $(CURDIR)/build/install
 WERROR := $(if $(CI),ON,OFF)
 
 APT_PACKAGES := build-essential cmake ninja-build libeigen3-dev catch2 liburdfdom-dev libmujoco-dev \
-                pybind11-dev liborocos-kdl-dev libbenchmark-dev libqhull-dev libgl-dev libopengl-dev
+                pybind11-dev liborocos-kdl-dev libbenchmark-dev libqhull-dev libgl-dev libopengl-dev \
+                g++-aarch64-linux-gnu qemu-user gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
 SUDO := $(if $(filter 0,$(shell id -u)),,sudo)
 
-.PHONY: all deps build test test-cpp test-asan test-python test-consumer test-wheel demo format clean
+.PHONY: all deps build test test-cpp test-asan test-aarch64 test-python test-consumer test-wheel demo format clean
 
 all: build
 
@@ -62,7 +63,7 @@ test-wheel: deps
 
 test:
 	@start=$$(date +%s)
-	$(MAKE) --no-print-directory test-cpp test-python test-consumer test-asan test-wheel
+	$(MAKE) --no-print-directory test-cpp test-python test-consumer test-asan test-aarch64 test-wheel
 	echo "make test: all passed in $$(( $$(date +%s) - start )) s"
 
 demo: build
@@ -73,3 +74,12 @@ format:
 
 clean:
 	rm -rf build
+
+# The core suite cross-built for 64-bit ARM and run under qemu-user.
+AARCH64_BUILD ?= build/aarch64
+test-aarch64: deps
+	cmake -S . -B $(AARCH64_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DVAMM_WERROR=$(WERROR) \
+	  -DCMAKE_TOOLCHAIN_FILE=$(CURDIR)/cmake/toolchains/aarch64-linux-gnu.cmake \
+	  -DVAMM_BUILD_PYTHON=OFF -DVAMM_BUILD_BENCHMARKS=OFF -DVAMM_BUILD_EXAMPLES=OFF -DVAMM_BUILD_SIM=OFF
+	cmake --build $(AARCH64_BUILD) -j $(JOBS)
+	ctest --test-dir $(AARCH64_BUILD) --output-on-failure -j $(JOBS)

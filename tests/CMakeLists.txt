@@ -1,13 +1,22 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# Debian's Catch2 main library is built for the host only; a cross build compiles main from the header.
+if(CMAKE_CROSSCOMPILING)
+  add_library(vamm_catch_main STATIC catch_main.cpp)
+  target_link_libraries(vamm_catch_main PUBLIC Catch2::Catch2)
+  set(VAMM_CATCH_MAIN vamm_catch_main)
+else()
+  set(VAMM_CATCH_MAIN Catch2::Catch2WithMain)
+endif()
+
 # One Catch2 executable per file. tests/core/test_<header>.cpp mirrors include/vamm/<header>.hpp and
 # needs Eigen only (it is also cross-built for firmware targets); tests/integration/ may use urdfdom,
 # MuJoCo and the simulation harness.
 function(vamm_add_test source)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE vamm::vamm vamm_warnings Catch2::Catch2WithMain ${ARGN})
+  target_link_libraries(${name} PRIVATE vamm::vamm vamm_warnings ${VAMM_CATCH_MAIN} ${ARGN})
   target_compile_definitions(${name} PRIVATE VAMM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   catch_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_PREFIX "${name}: ")
 endfunction()
@@ -16,6 +25,10 @@ file(GLOB VAMM_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/tes
 foreach(source ${VAMM_CORE_TESTS})
   vamm_add_test(${source})
 endforeach()
+
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
 
 set(VAMM_INTEGRATION_LIBS)
 if(VAMM_HAVE_URDF)
