@@ -77,7 +77,8 @@ Eigen::Matrix<S, 3, 3> quat_E(const Quaternion<S>& q) noexcept {
 // of the potential 2 d_eps^T K_O d_eps (= k (1 - cos theta) for isotropic k), so the spring of eq. 11
 // is conservative and, for small angles, equal to the linear spring K_O theta.
 template <typename S, typename Derived>
-Eigen::Matrix<S, 3, 3> rotational_stiffness(const Quaternion<S>& dq, const Eigen::MatrixBase<Derived>& k_o) noexcept {
+Eigen::Matrix<S, 3, 3> rotational_stiffness(const Quaternion<S>& dq,
+                                            const Eigen::MatrixBase<Derived>& k_o) noexcept {
   return S(2) * quat_E(dq).transpose() * k_o;
 }
 
@@ -126,7 +127,8 @@ Quaternion<S> integrate(const Quaternion<S>& q, const Eigen::MatrixBase<Derived>
 template <typename S>
 Quaternion<S> from_euler_xyz(S a, S b, S c) noexcept {
   using Axis = Eigen::AngleAxis<S>;
-  return Quaternion<S>(Axis(c, Vector3<S>::UnitZ()) * Axis(b, Vector3<S>::UnitY()) * Axis(a, Vector3<S>::UnitX()));
+  return Quaternion<S>(Axis(c, Vector3<S>::UnitZ()) * Axis(b, Vector3<S>::UnitY()) *
+                       Axis(a, Vector3<S>::UnitX()));
 }
 
 template <typename S>

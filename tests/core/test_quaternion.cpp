@@ -135,8 +135,8 @@ TEST_CASE("integration keeps unit norm and matches the exact rotation under cons
   const double dt = 0.01;
   for (int k = 0; k < 10000; ++k) q = vamm::integrate(q, omega, dt);
   CHECK(std::abs(q.norm() - 1.0) < 1e-14);
-  const Mat3 exact = Eigen::AngleAxisd(omega.norm() * 100.0, omega.normalized()).toRotationMatrix() *
-                     q0.toRotationMatrix();
+  const Mat3 exact =
+      Eigen::AngleAxisd(omega.norm() * 100.0, omega.normalized()).toRotationMatrix() * q0.toRotationMatrix();
   CHECK((q.toRotationMatrix() - exact).norm() < 1e-9);
 }
 
@@ -164,7 +164,8 @@ TEST_CASE("for small angles K'_O d_eps is the linear spring K_O theta") {
   const Mat3 k = Eigen::Vector3d(10, 4, 7).asDiagonal();
   const Vec3 theta(1e-5, -2e-5, 3e-5);
   const Quat dq = vamm::quat_exp(theta);
-  CHECK((vamm::rotational_stiffness(dq, k) * dq.vec() - k * theta).norm() < 1e-12);
+  // The first neglected term is of second order, |theta|^2 |K| ~ 1e-8 here.
+  CHECK((vamm::rotational_stiffness(dq, k) * dq.vec() - k * theta).norm() < 2e-8);
 }
 
 TEST_CASE("Euler XYZ is Rz(c) Ry(b) Rx(a), and the paper's tool orientation comes out") {
