@@ -11,7 +11,7 @@ PREFIX ?= $(CURDIR)/build/install
 WERROR := $(if $(CI),ON,OFF)
 
 APT_PACKAGES := build-essential cmake ninja-build libeigen3-dev catch2 liburdfdom-dev libmujoco-dev \
-                pybind11-dev liborocos-kdl-dev libbenchmark-dev libqhull-dev libgl-dev libopengl-dev \
+                pybind11-dev liborocos-kdl-dev libkdl-parser-dev libbenchmark-dev libqhull-dev libgl-dev libopengl-dev \
                 g++-aarch64-linux-gnu qemu-user gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
 SUDO := $(if $(filter 0,$(shell id -u)),,sudo)
 
@@ -83,3 +83,15 @@ test-aarch64: deps
 	  -DVAMM_BUILD_PYTHON=OFF -DVAMM_BUILD_BENCHMARKS=OFF -DVAMM_BUILD_EXAMPLES=OFF -DVAMM_BUILD_SIM=OFF
 	cmake --build $(AARCH64_BUILD) -j $(JOBS)
 	ctest --test-dir $(AARCH64_BUILD) --output-on-failure -j $(JOBS)
+
+# Benchmarks (portable release flags, then the same cases with -march=native beside them); results as
+# JSON under benchmarks/results/, and the README performance table regenerated from them.
+BENCH_RESULTS ?= benchmarks/results
+BENCH_ARGS ?= --benchmark_repetitions=5 --benchmark_min_time=0.2 --benchmark_report_aggregates_only=true
+.PHONY: bench
+bench: build
+	cmake --build $(BUILD) --target vamm_benchmarks vamm_benchmarks_native -j $(JOBS)
+	mkdir -p $(BENCH_RESULTS)
+	$(BUILD)/benchmarks/vamm_benchmarks $(BENCH_ARGS) --benchmark_out=$(BENCH_RESULTS)/vamm_benchmarks.json --benchmark_out_format=json
+	$(BUILD)/benchmarks/vamm_benchmarks_native $(BENCH_ARGS) --benchmark_out=$(BENCH_RESULTS)/vamm_benchmarks_native.json --benchmark_out_format=json
+	$(PYTHON) benchmarks/performance_table.py $(BENCH_RESULTS)
