@@ -1,0 +1,260 @@
+#pragma once
+// Task-priority redundancy resolution of Sec. 2.2 (eq. 2-6) with the adaptive damping of eq. 5 on every
+// level, velocity limits enforced by scaling, and an N-level stack of which eq. 6 is the two-level case.
+//
+// Level k (k = 1 the highest priority) with Jacobian J_k and task velocity x'_k is resolved as
+//   A_k = J_k N_{k-1},  mu_k = A_k^+ (x'_k - J_k v_{k-1}),  v_k = v_{k-1} + N_{k-1} mu_k,
+//   N_k = N_{k-1} (I - A_k^+ A_k),  N_0 = I, v_0 = 0,
+// where ^+ is the damped pseudo-inverse A^T (A A^T + lambda^2 I)^-1 of eq. 5. With two levels,
+// J_1 = J (eq. 1) and J_2 = J_b (eq. 3), this is eq. 4a with mu from eq. 5; with lambda_1 = 0 the
+// projector N_1 is exact, N_1 (J_b N_1)^+ = (J_b N_1)^+, and it reduces to eq. 6. The paper damps only
+// the second level; damping the first level too (arm singularities, e.g. the elbow stretch of Table 1's
+// scenario 2) makes N_1 = I - J^+ J a non-idempotent, symmetric contraction: the projected form N_{k-1}
+// mu_k is then kept (eq. 4a) because the shortcut of eq. 6 no longer holds, and the secondary task may
+// act, slightly, along the damped EE directions, which is the price of bounded joint speeds there.
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+
+#include "vamm/detail/dls.hpp"
+#include "vamm/error.hpp"
+#include "vamm/status.hpp"
+
+namespace vamm {
+
+// Parameters of the adaptive damping of eq. 5 on one priority level: lambda = 0 while the smallest
+// singular value of that level's (projected) Jacobian is at or above `threshold`, rising smoothly to
+// `max_damping` at a singularity (lambda^2 = (1 - (sigma/threshold)^2) max_damping^2). threshold = 0
+// disables the damping (a singular level then reports Status::NumericalFailure).
+template <typename Scalar_>
+struct AdaptiveDamping {
+  using Scalar = Scalar_;
+  Scalar threshold = Scalar(0);
+  Scalar max_damping = Scalar(0);
+
+  // The field names are parameters so that an owner can report "ee_damping.threshold" and the like.
+  Validation validate(const char* threshold_field = "threshold",
+                      const char* max_damping_field = "max_damping") const noexcept {
+    if (!(threshold >= Scalar(0)) || !std::isfinite(threshold))
+      return Validation::failure(threshold_field, static_cast<double>(threshold), "must be finite and >= 0");
+    if (!(max_damping >= Scalar(0)) || !std::isfinite(max_damping))
+      return Validation::failure(max_damping_field, static_cast<double>(max_damping),
+                                 "must be finite and >= 0");
+    if (threshold > Scalar(0) && max_damping == Scalar(0))
+      return Validation::failure(max_damping_field, 0.0, "must be > 0 when threshold > 0");
+    return {};
+  }
+};
+
+// What the resolution did on one level.
+template <typename Scalar_>
+struct LevelReport {
+  Scalar_ sigma_min = Scalar_(0);  // lower bound (within 1.5 %) of the smallest singular value of J_k N_{k-1}
+  Scalar_ damping = Scalar_(0);    // lambda applied (eq. 5); exactly 0 away from a singularity
+  Scalar_ scale = Scalar_(1);      // factor applied to this level's contribution by the velocity limits
+};
+
+// An N-level priority stack over Inputs_ joint/wheel inputs (fixed or Eigen::Dynamic). clear(), then
+// push() the levels from the highest priority down, then limit_velocity(); velocity() is the result.
+// Each push is heap-free for fixed sizes (the level's row count comes from the Jacobian's type).
+template <typename Scalar_, int Inputs_, int MaxLevels_ = 4>
+class TaskStack {
+ public:
+  using Scalar = Scalar_;
+  static constexpr int kInputs = Inputs_;
+  static constexpr int kMaxLevels = MaxLevels_;
+  using Velocity = Eigen::Matrix<Scalar, Inputs_, 1>;
+  using Projector = Eigen::Matrix<Scalar, Inputs_, Inputs_>;
+
+  explicit TaskStack(Eigen::Index inputs = Inputs_ == Eigen::Dynamic ? 0 : Inputs_)
+      : velocity_(Velocity::Zero(inputs)),
+        null_projector_(Projector::Identity(inputs, inputs)),
+        contributions_(Contributions::Zero(inputs, MaxLevels_)) {}
+
+  Eigen::Index inputs() const noexcept { return velocity_.size(); }
+  int levels() const noexcept { return levels_; }
+  const Velocity& velocity() const noexcept { return velocity_; }
+  // N_k after the last push: the projector into the null space of every level pushed so far.
+  const Projector& null_projector() const noexcept { return null_projector_; }
+  const LevelReport<Scalar>& report(int level) const noexcept { return reports_[level]; }
+  bool velocity_limited() const noexcept {
+    for (int k = 0; k < levels_; ++k)
+      if (reports_[k].scale < Scalar(1)) return true;
+    return false;
+  }
+
+  void clear() noexcept {
+    velocity_.setZero();
+    null_projector_.setIdentity();
+    contributions_.setZero();
+    levels_ = 0;
+  }
+
+  // Adds a level in the null space of all levels above. On a non-finite input or a failed
+  // factorization the stack is left as it was and the error is returned.
+  template <typename DerivedJ, typename DerivedX>
+  Status push(const Eigen::MatrixBase<DerivedJ>& jacobian, const Eigen::MatrixBase<DerivedX>& task_velocity,
+              const AdaptiveDamping<Scalar>& damping) noexcept {
+    constexpr int kRows = DerivedJ::RowsAtCompileTime;
+    constexpr int kMaxRows = DerivedJ::MaxRowsAtCompileTime;
+    static_assert(DerivedJ::ColsAtCompileTime == Inputs_ || DerivedJ::ColsAtCompileTime == Eigen::Dynamic ||
+                      Inputs_ == Eigen::Dynamic,
+                  "the Jacobian must have one column per input");
+    using Projected = detail::PlainMatrix<Scalar, kRows, Inputs_, kMaxRows, Inputs_>;
+    using Inverse = detail::PlainMatrix<Scalar, Inputs_, kRows, Inputs_, kMaxRows>;
+    using Residual = detail::PlainMatrix<Scalar, kRows, 1, kMaxRows, 1>;
+
+    if (levels_ >= MaxLevels_) return Status::InvalidConfiguration;
+    if (!jacobian.allFinite() || !task_velocity.allFinite()) return Status::NonFiniteInput;
+
+    const Projected projected = jacobian.lazyProduct(null_projector_);
+    Inverse pinv = Inverse::Zero(inputs(), jacobian.rows());
+    detail::DampingOutcome<Scalar> outcome;
+    if (!detail::damped_pseudo_inverse(projected, damping.threshold, damping.max_damping, pinv, outcome))
+      return Status::NumericalFailure;
+
+    const Residual residual = task_velocity - jacobian.lazyProduct(velocity_);
+    const Inverse projected_pinv = null_projector_.lazyProduct(pinv);  // N_{k-1} A_k^+
+    contributions_.col(levels_) = projected_pinv.lazyProduct(residual);
+    velocity_ += contributions_.col(levels_);
+    null_projector_ -= projected_pinv.lazyProduct(projected);
+    reports_[levels_] = LevelReport<Scalar>{outcome.sigma_min, outcome.damping, Scalar(1)};
+    ++levels_;
+    return Status::Ok;
+  }
+
+  // Scales the levels' contributions so that |v_i| <= limits_i (+inf: unlimited). The lowest level
+  // yields first: level k is scaled below 1 only once every level below it is already at 0, and the top
+  // level, if it must yield too, is scaled as a whole, so the direction of every task that keeps a
+  // nonzero scale is kept (lower levels act in the null space of higher ones). Returns true if scaled.
+  template <typename DerivedL>
+  bool limit_velocity(const Eigen::MatrixBase<DerivedL>& limits) noexcept {
+    bool limited = false;
+    for (int k = levels_ - 1; k >= 0 && !within(velocity_, limits); --k) {
+      const Velocity above = velocity_ - contributions_.col(k);  // levels k+1.. are already at 0
+      const Scalar scale =
+          within(above, limits) ? largest_feasible_scale(above, contributions_.col(k), limits) : Scalar(0);
+      velocity_ = above + scale * contributions_.col(k);
+      reports_[k].scale = scale;
+      limited = true;
+    }
+    return limited;
+  }
+
+ private:
+  using Contributions = Eigen::Matrix<Scalar, Inputs_, MaxLevels_>;
+
+  template <typename DerivedV, typename DerivedL>
+  static bool within(const Eigen::MatrixBase<DerivedV>& v,
+                     const Eigen::MatrixBase<DerivedL>& limits) noexcept {
+    return (v.array().abs() <= limits.array()).all();
+  }
+
+  // Largest s in [0, 1] with |base + s step| <= limits, given |base| <= limits: each row bounds s from
+  // above by the distance to the limit on the side step moves towards.
+  template <typename DerivedB, typename DerivedS, typename DerivedL>
+  static Scalar largest_feasible_scale(const Eigen::MatrixBase<DerivedB>& base,
+                                       const Eigen::MatrixBase<DerivedS>& step,
+                                       const Eigen::MatrixBase<DerivedL>& limits) noexcept {
+    Scalar scale = Scalar(1);
+    for (Eigen::Index i = 0; i < base.size(); ++i) {
+      if (step(i) == Scalar(0)) continue;
+      const Scalar room = std::copysign(limits(i), step(i)) - base(i);
+      scale = std::fmin(scale, room / step(i));
+    }
+    return std::fmax(scale, Scalar(0));
+  }
+
+  Velocity velocity_;
+  Projector null_projector_;
+  Contributions contributions_;
+  LevelReport<Scalar> reports_[MaxLevels_] = {};
+  int levels_ = 0;
+};
+
+// Configuration of the two-level resolution of eq. 6: EE task first, base task second.
+template <typename Scalar_, int Inputs_>
+struct PrioritizedResolutionConfig {
+  using Scalar = Scalar_;
+  // EE level (J of eq. 1, rows [v; w]): its singular values mix metres per radian (position rows) and
+  // radians per radian (orientation rows); 0.02 sits well below those of a Gen3 WMM away from a
+  // singularity, and lambda_max = 0.05 bounds the joint speed per unit task speed by 1/(2 lambda) = 10.
+  AdaptiveDamping<Scalar> ee_damping{Scalar(0.02), Scalar(0.05)};
+  // Base level (J_b N, eq. 5): J_b = [G_b, 0] scales with the wheel radius (|row| = r/2 on a mecanum base,
+  // about 0.02-0.04 m for common wheels), so its threshold is smaller.
+  AdaptiveDamping<Scalar> base_damping{Scalar(0.005), Scalar(0.01)};
+  // |v_i| limit of every input (wheel rad/s, then arm joint rad/s); +inf means unlimited.
+  Eigen::Matrix<Scalar, Inputs_, 1> velocity_limits;
+
+  explicit PrioritizedResolutionConfig(Eigen::Index inputs = Inputs_ == Eigen::Dynamic ? 0 : Inputs_)
+      : velocity_limits(
+            Eigen::Matrix<Scalar, Inputs_, 1>::Constant(inputs, std::numeric_limits<Scalar>::infinity())) {}
+
+  Validation validate() const noexcept {
+    const Validation ee = ee_damping.validate("ee_damping.threshold", "ee_damping.max_damping");
+    if (!ee) return ee;
+    const Validation base = base_damping.validate("base_damping.threshold", "base_damping.max_damping");
+    if (!base) return base;
+    for (Eigen::Index i = 0; i < velocity_limits.size(); ++i)
+      if (!(velocity_limits(i) > Scalar(0)))
+        return Validation::failure("velocity_limits", static_cast<double>(velocity_limits(i)), "must be > 0");
+    return {};
+  }
+};
+
+// The result of one two-level resolution.
+template <typename Scalar_, int Inputs_>
+struct PrioritizedResult {
+  Eigen::Matrix<Scalar_, Inputs_, 1> velocity;  // v = [v_b; v_m] (wheel speeds, then arm joint speeds)
+  LevelReport<Scalar_> ee;
+  LevelReport<Scalar_> base;
+  bool velocity_limited = false;  // true if the limits scaled the command (base first, then EE)
+};
+
+// Eq. 6 with adaptive damping on both levels and velocity limits. The task dimensions (n_1 = 6 for the
+// full EE pose, n_2 = 2 for base x, y or 3 with theta) come from the Jacobians passed to solve().
+template <typename Scalar_, int Inputs_>
+class PrioritizedResolution {
+ public:
+  using Scalar = Scalar_;
+  using Config = PrioritizedResolutionConfig<Scalar, Inputs_>;
+  using Result = PrioritizedResult<Scalar, Inputs_>;
+
+  explicit PrioritizedResolution(const Config& config)
+      : config_(config), validation_(config.validate()), stack_(config.velocity_limits.size()) {
+    result_.velocity.setZero(config.velocity_limits.size());
+    require(validation_);
+  }
+
+  Validation validate() const noexcept { return validation_; }
+  const Config& config() const noexcept { return config_; }
+  const Result& result() const noexcept { return result_; }
+  const TaskStack<Scalar, Inputs_, 2>& stack() const noexcept { return stack_; }
+
+  // v = J^+ x'_e + N (J_b N)^+ (x'_b - J_b J^+ x'_e), then limited. J: n_1 x inputs (eq. 1),
+  // base_jacobian: n_2 x inputs (eq. 3). Any error leaves v = 0.
+  template <typename DerivedJ, typename DerivedJb, typename DerivedXe, typename DerivedXb>
+  Status solve(const Eigen::MatrixBase<DerivedJ>& jacobian, const Eigen::MatrixBase<DerivedJb>& base_jacobian,
+               const Eigen::MatrixBase<DerivedXe>& ee_velocity,
+               const Eigen::MatrixBase<DerivedXb>& base_velocity) noexcept {
+    result_.velocity.setZero();
+    if (!validation_) return Status::InvalidConfiguration;
+    stack_.clear();
+    Status status = stack_.push(jacobian, ee_velocity, config_.ee_damping);
+    if (ok(status)) status = stack_.push(base_jacobian, base_velocity, config_.base_damping);
+    if (!ok(status)) return status;
+    result_.velocity_limited = stack_.limit_velocity(config_.velocity_limits);
+    result_.velocity = stack_.velocity();
+    result_.ee = stack_.report(0);
+    result_.base = stack_.report(1);
+    return Status::Ok;
+  }
+
+ private:
+  Config config_;
+  Validation validation_;
+  TaskStack<Scalar, Inputs_, 2> stack_;
+  Result result_;
+};
+
+}  // namespace vamm

@@ -1,0 +1,381 @@
+// Every Eigen assertion, including the one behind EIGEN_RUNTIME_NO_MALLOC, is counted (also in Release,
+// where eigen_assert is otherwise compiled out), so a heap allocation inside solve() is caught.
+#include <atomic>
+namespace {
+std::atomic<int> eigen_assertion_failures{0};
+}
+#define EIGEN_RUNTIME_NO_MALLOC
+#define eigen_assert(x) ((x) ? (void)0 : (void)eigen_assertion_failures.fetch_add(1))
+
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+#include <Eigen/SVD>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "vamm/redundancy.hpp"
+
+namespace {
+
+constexpr int kInputs = 11;  // mecanum WMM: 4 wheels + 7 arm joints
+using Matrix6x11 = Eigen::Matrix<double, 6, kInputs>;
+using Matrix2x11 = Eigen::Matrix<double, 2, kInputs>;
+using Vector11 = Eigen::Matrix<double, kInputs, 1>;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Resolution = vamm::PrioritizedResolution<double, kInputs>;
+
+// The reference: Moore-Penrose pseudo-inverse by SVD (never used by the library's hot path).
+Eigen::MatrixXd svd_pinv(const Eigen::MatrixXd& a) {
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  Eigen::VectorXd inv = svd.singularValues();
+  const double tol = 1e-12 * std::max(1.0, inv(0));
+  for (Eigen::Index i = 0; i < inv.size(); ++i) inv(i) = inv(i) > tol ? 1.0 / inv(i) : 0.0;
+  return svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
+}
+
+// Eq. 6 written out with SVD pseudo-inverses.
+Eigen::VectorXd eq6_reference(const Eigen::MatrixXd& j, const Eigen::MatrixXd& jb, const Eigen::VectorXd& xe,
+                              const Eigen::VectorXd& xb) {
+  const Eigen::MatrixXd j_pinv = svd_pinv(j);
+  const Eigen::MatrixXd n = Eigen::MatrixXd::Identity(j.cols(), j.cols()) - j_pinv * j;
+  return j_pinv * xe + svd_pinv(jb * n) * (xb - jb * j_pinv * xe);
+}
+
+Matrix6x11 random_jacobian(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Matrix6x11 j;
+  for (Eigen::Index i = 0; i < j.size(); ++i) j(i) = u(rng);
+  return j;
+}
+
+// A base-task Jacobian [G_b, 0]: only the four wheel columns are nonzero, as in eq. 3.
+Matrix2x11 random_base_jacobian(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  Matrix2x11 jb = Matrix2x11::Zero();
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 4; ++c) jb(r, c) = u(rng);
+  return jb;
+}
+
+template <int Rows>
+Eigen::Matrix<double, Rows, 1> random_vector(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Matrix<double, Rows, 1> v;
+  for (Eigen::Index i = 0; i < v.size(); ++i) v(i) = u(rng);
+  return v;
+}
+
+// J = U diag(sigma) V^T with orthonormal U (6x6), V (11x6): singular values set by hand.
+Matrix6x11 jacobian_with_singular_values(const Vector6& sigma) {
+  static const Eigen::JacobiSVD<Eigen::MatrixXd> svd = [] {
+    std::mt19937 rng(7);
+    return Eigen::JacobiSVD<Eigen::MatrixXd>(random_jacobian(rng), Eigen::ComputeThinU | Eigen::ComputeThinV);
+  }();
+  return svd.matrixU() * sigma.asDiagonal() * svd.matrixV().transpose();
+}
+
+Resolution::Config undamped_config() {
+  Resolution::Config config;
+  config.ee_damping = {0.0, 0.0};
+  config.base_damping = {0.0, 0.0};
+  return config;
+}
+
+}  // namespace
+
+TEST_CASE("the smallest-eigenvalue bound from the inverse is a tight lower bound") {
+  std::mt19937 rng(1);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Matrix6x11 a = random_jacobian(rng);
+    Eigen::Matrix<double, 6, 6> s = a * a.transpose();
+    // Spread the spectrum over several decades.
+    s += std::pow(10.0, -trial % 8) * Eigen::Matrix<double, 6, 6>::Identity();
+    const double exact = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s).eigenvalues()(0);
+    const double bound =
+        vamm::detail::smallest_eigenvalue_from_inverse(Eigen::Matrix<double, 6, 6>(s.inverse()));
+    CHECK(bound <= exact * (1.0 + 1e-10));
+    CHECK(bound >= std::pow(6.0, -1.0 / 64.0) * exact * (1.0 - 1e-10));
+  }
+  // Equal eigenvalues are the worst case of the bound: exactly r^(-1/64).
+  const Eigen::Matrix2d identity = Eigen::Matrix2d::Identity();
+  CHECK(vamm::detail::smallest_eigenvalue_from_inverse(identity) == Approx(std::pow(2.0, -1.0 / 64.0)));
+}
+
+TEST_CASE("the EE-level null-space projector is exact away from singularities: J N = 0") {
+  std::mt19937 rng(2);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Matrix6x11 j = random_jacobian(rng);
+    vamm::TaskStack<double, kInputs> stack;
+    REQUIRE(stack.push(j, random_vector<6>(rng), vamm::AdaptiveDamping<double>{0.02, 0.05}) ==
+            vamm::Status::Ok);
+    REQUIRE(stack.report(0).damping == 0.0);
+    const auto& n = stack.null_projector();
+    CHECK((j * n).norm() < 1e-12);
+    CHECK((n * n - n).norm() < 1e-12);          // a projector
+    CHECK((n - n.transpose()).norm() < 1e-12);  // orthogonal
+    CHECK(std::abs(n.trace() - 5.0) < 1e-10);   // onto the 11 - 6 = 5 dimensional null space
+  }
+}
+
+TEST_CASE("with both tasks feasible both are met and the base task changes v") {
+  std::mt19937 rng(3);
+  Resolution resolution{Resolution::Config{}};
+  for (int trial = 0; trial < 20; ++trial) {
+    const Matrix6x11 j = random_jacobian(rng);
+    const Matrix2x11 jb = random_base_jacobian(rng);
+    const Vector6 xe = random_vector<6>(rng);
+    const Eigen::Vector2d xb = 0.05 * random_vector<2>(rng);
+    REQUIRE(resolution.solve(j, jb, xe, xb) == vamm::Status::Ok);
+    const Vector11& v = resolution.result().velocity;
+    CHECK(resolution.result().ee.damping == 0.0);
+    CHECK(resolution.result().base.damping == 0.0);
+    CHECK((j * v - xe).norm() < 1e-9);
+    CHECK((jb * v - xb).norm() < 1e-9);
+    const Eigen::VectorXd primary_only = svd_pinv(j) * xe;
+    CHECK((v - primary_only).norm() > 1e-3);
+    CHECK((v - eq6_reference(j, jb, xe, xb)).norm() < 1e-9 * (1.0 + v.norm()));
+  }
+}
+
+TEST_CASE("with the base task infeasible the EE task is still met exactly, the base one in least squares") {
+  std::mt19937 rng(4);
+  Resolution resolution{Resolution::Config{}};
+  for (int trial = 0; trial < 10; ++trial) {
+    const Matrix6x11 j = random_jacobian(rng);
+    Matrix2x11 jb = random_base_jacobian(rng);
+    // Base row 0 becomes a combination of the EE rows: the EE task fixes it, J_b N loses rank.
+    jb.row(0) = 0.03 * random_vector<6>(rng).transpose() * j;
+    const Vector6 xe = random_vector<6>(rng);
+    const Eigen::Vector2d xb = random_vector<2>(rng);
+    REQUIRE(resolution.solve(j, jb, xe, xb) == vamm::Status::Ok);
+    const auto& result = resolution.result();
+    CHECK((j * result.velocity - xe).norm() < 1e-9);
+    REQUIRE(result.base.damping == Approx(resolution.config().base_damping.max_damping).epsilon(1e-6));
+
+    // The secondary solution is the damped least-squares one: A^T (r - A mu) = lambda^2 mu (eq. 5).
+    const Eigen::MatrixXd j_pinv = svd_pinv(j);
+    const Eigen::MatrixXd n = Eigen::MatrixXd::Identity(kInputs, kInputs) - j_pinv * j;
+    const Eigen::MatrixXd a = jb * n;
+    const Eigen::VectorXd r = xb - jb * j_pinv * xe;
+    const Eigen::VectorXd mu = result.velocity - j_pinv * xe;
+    const double lambda2 = result.base.damping * result.base.damping;
+    CHECK((a.transpose() * (r - a * mu) - lambda2 * mu).norm() < 1e-9);
+    // Its residual is the least-squares minimum up to the damping, O(lambda^2 / sigma^2) on the feasible row.
+    const double least_squares = (r - a * svd_pinv(a) * r).norm();
+    CHECK((jb * result.velocity - xb).norm() == Approx(least_squares).epsilon(0.05));
+  }
+}
+
+TEST_CASE("adaptive EE damping: exactly zero away from the singularity, DLS-bounded near it, continuous") {
+  const double threshold = 0.02, max_damping = 0.05;
+  Resolution::Config config;
+  config.ee_damping = {threshold, max_damping};
+  Resolution resolution{config};
+  const Matrix2x11 jb = Matrix2x11::Zero();  // no base task: only the EE level matters here
+  const Eigen::Vector2d xb = Eigen::Vector2d::Zero();
+  Vector6 xe;
+  xe << 0.3, -0.2, 0.1, 0.4, 0.5, -0.6;
+
+  auto solve_at = [&](double sigma) {
+    Vector6 sigmas;
+    sigmas << 2.0, 1.5, 1.0, 0.7, 0.4, sigma;
+    const Matrix6x11 j = jacobian_with_singular_values(sigmas);
+    REQUIRE(resolution.solve(j, jb, xe, xb) == vamm::Status::Ok);
+    return std::make_pair(resolution.result(), sigmas);
+  };
+
+  for (double sigma : {1.02 * threshold, 0.05, 0.3}) {
+    const auto [result, sigmas] = solve_at(sigma);
+    CHECK(result.ee.damping == 0.0);
+    CHECK(result.ee.sigma_min <= sigma * (1 + 1e-9));
+    CHECK(result.ee.sigma_min >= 0.985 * sigma);
+  }
+  for (double sigma : {0.0, 1e-6, 0.005, 0.015, 0.019}) {
+    const auto [result, sigmas] = solve_at(sigma);
+    REQUIRE(result.ee.damping > 0.0);
+    CHECK(result.ee.damping <= max_damping);
+    const double lambda2 = result.ee.damping * result.ee.damping;
+    double gain =
+        0.0;  // the DLS bound: |v| <= |x| max_i sigma_i / (sigma_i^2 + lambda^2) <= |x| / (2 lambda)
+    for (int i = 0; i < 6; ++i) gain = std::max(gain, sigmas(i) / (sigmas(i) * sigmas(i) + lambda2));
+    CHECK(result.velocity.norm() <= xe.norm() * gain * (1.0 + 1e-9));
+    CHECK(result.velocity.norm() <= xe.norm() / (2.0 * result.ee.damping) * (1.0 + 1e-9));
+  }
+  CHECK(solve_at(0.0).first.ee.damping == Approx(max_damping));
+
+  // Continuity across the threshold: the largest change of v between neighbouring samples shrinks in
+  // proportion to the sampling step (Lipschitz), which a jump of the damping law would not do.
+  auto largest_jump = [&](double step) {
+    double jump = 0.0;
+    auto previous = solve_at(0.98 * threshold).first.velocity;
+    for (double sigma = 0.98 * threshold + step; sigma <= 1.02 * threshold; sigma += step) {
+      const Vector11 current = solve_at(sigma).first.velocity;
+      jump = std::max(jump, (current - previous).norm());
+      previous = current;
+    }
+    return jump;
+  };
+  const double coarse = largest_jump(1e-5 * threshold), fine = largest_jump(1e-6 * threshold);
+  CHECK(fine < 0.15 * coarse);
+  CHECK(fine < 1e-2 * xe.norm() / threshold);
+}
+
+TEST_CASE("the two-level stack reproduces eq. 6 and deeper levels respect every level above") {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Matrix6x11 j = random_jacobian(rng);
+    const Matrix2x11 jb = random_base_jacobian(rng);
+    const Vector6 xe = random_vector<6>(rng);
+    const Eigen::Vector2d xb = 0.05 * random_vector<2>(rng);
+
+    vamm::TaskStack<double, kInputs> stack;
+    const vamm::AdaptiveDamping<double> none{0.0, 0.0};
+    REQUIRE(stack.push(j, xe, none) == vamm::Status::Ok);
+    REQUIRE(stack.push(jb, xb, none) == vamm::Status::Ok);
+    CHECK((stack.velocity() - eq6_reference(j, jb, xe, xb)).norm() < 1e-9 * (1.0 + stack.velocity().norm()));
+
+    // A third level (two joint-space rows) within the 11 - 6 - 2 = 3 remaining dimensions.
+    const Eigen::Matrix<double, 2, kInputs> j3 = Eigen::Matrix<double, 2, kInputs>::Random();
+    const Eigen::Vector2d x3 = random_vector<2>(rng);
+    REQUIRE(stack.push(j3, x3, none) == vamm::Status::Ok);
+    CHECK((j * stack.velocity() - xe).norm() < 1e-9);
+    CHECK((jb * stack.velocity() - xb).norm() < 1e-9);
+    CHECK((j3 * stack.velocity() - x3).norm() < 1e-9);
+    // A fourth with one row (a row vector Jacobian) has 1 dimension left and is met too.
+    const Eigen::Matrix<double, 1, kInputs> j4 = Eigen::Matrix<double, 1, kInputs>::Random();
+    REQUIRE(stack.push(j4, Eigen::Matrix<double, 1, 1>(0.3), none) == vamm::Status::Ok);
+    CHECK(std::abs((j4 * stack.velocity())(0) - 0.3) < 1e-8);
+    CHECK((j * stack.velocity() - xe).norm() < 1e-9);
+    CHECK((j3 * stack.velocity() - x3).norm() < 1e-8);
+    CHECK(stack.null_projector().norm() < 1e-6);  // nothing left: 6 + 2 + 2 + 1 = 11
+    CHECK(stack.push(j4, Eigen::Matrix<double, 1, 1>(0.0), none) == vamm::Status::InvalidConfiguration);
+  }
+}
+
+TEST_CASE("velocity limits: the base task yields first and the EE direction is kept") {
+  std::mt19937 rng(6);
+  const Matrix6x11 j = random_jacobian(rng);
+  const Matrix2x11 jb = random_base_jacobian(rng);
+  const Vector6 xe = 0.05 * random_vector<6>(rng);
+  const Eigen::Vector2d xb = 0.05 * random_vector<2>(rng);
+
+  Resolution free_resolution{undamped_config()};
+  REQUIRE(free_resolution.solve(j, jb, xe, xb) == vamm::Status::Ok);
+  const Vector11 unlimited = free_resolution.result().velocity;
+  const Vector11 primary_only = svd_pinv(j) * xe;
+  REQUIRE_FALSE(free_resolution.result().velocity_limited);
+
+  SECTION("the EE command alone fits: only the base contribution shrinks") {
+    const double primary_peak = primary_only.cwiseAbs().maxCoeff();
+    REQUIRE(unlimited.cwiseAbs().maxCoeff() > 1.2 * primary_peak);
+    Resolution::Config config = undamped_config();
+    config.velocity_limits.setConstant(1.1 * primary_peak);
+    Resolution resolution{config};
+    REQUIRE(resolution.solve(j, jb, xe, xb) == vamm::Status::Ok);
+    const auto& result = resolution.result();
+    CHECK(result.velocity_limited);
+    CHECK(result.ee.scale == 1.0);
+    CHECK(result.base.scale > 0.0);
+    CHECK(result.base.scale < 1.0);
+    CHECK(result.velocity.cwiseAbs().maxCoeff() == Approx(1.1 * primary_peak));  // the limit is reached
+    CHECK((j * result.velocity - xe).norm() < 1e-9);                             // the EE task is untouched
+    CHECK((result.velocity - (primary_only + result.base.scale * (unlimited - primary_only))).norm() < 1e-9);
+  }
+  SECTION(
+      "the EE command alone is too fast: the base yields entirely, the EE is scaled along its direction") {
+    Vector11 limits = Vector11::Constant(10.0);
+    limits(6) = 0.5 * std::abs(primary_only(6));
+    Resolution::Config config = undamped_config();
+    config.velocity_limits = limits;
+    Resolution resolution{config};
+    REQUIRE(resolution.solve(j, jb, xe, xb) == vamm::Status::Ok);
+    const auto& result = resolution.result();
+    CHECK(result.base.scale == 0.0);
+    CHECK(result.ee.scale == Approx(0.5));
+    CHECK((result.velocity.array().abs() <= limits.array() * (1 + 1e-12)).all());
+    CHECK((j * result.velocity - result.ee.scale * xe).norm() < 1e-9);
+  }
+}
+
+TEST_CASE("non-finite input gives an error status and a zero command") {
+  std::mt19937 rng(8);
+  Resolution resolution{Resolution::Config{}};
+  Matrix6x11 j = random_jacobian(rng);
+  const Matrix2x11 jb = random_base_jacobian(rng);
+  Vector6 xe = random_vector<6>(rng);
+  REQUIRE(resolution.solve(j, jb, xe, Eigen::Vector2d(0.01, 0.0)) == vamm::Status::Ok);
+  xe(2) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(resolution.solve(j, jb, xe, Eigen::Vector2d(0.01, 0.0)) == vamm::Status::NonFiniteInput);
+  CHECK(resolution.result().velocity.isZero(0.0));
+  xe(2) = 0.0;
+  j(1, 1) = std::numeric_limits<double>::infinity();
+  CHECK(resolution.solve(j, jb, xe, Eigen::Vector2d(0.01, 0.0)) == vamm::Status::NonFiniteInput);
+  CHECK(resolution.result().velocity.isZero(0.0));
+  // Singular without damping is a numerical failure, not a silent garbage command.
+  CHECK(Resolution{undamped_config()}.solve(Matrix6x11::Zero(), jb, xe, Eigen::Vector2d::Zero()) ==
+        vamm::Status::NumericalFailure);
+}
+
+TEST_CASE("configuration is validated at construction, naming the field") {
+  Resolution::Config config;
+  config.base_damping.threshold = -0.1;
+  CHECK_THROWS_WITH(Resolution{config}, "vamm: base_damping.threshold = -0.1: must be finite and >= 0");
+  config = Resolution::Config{};
+  config.ee_damping.max_damping = 0.0;
+  CHECK_THROWS_WITH(Resolution{config}, "vamm: ee_damping.max_damping = 0: must be > 0 when threshold > 0");
+  config = Resolution::Config{};
+  config.velocity_limits(3) = 0.0;
+  CHECK_THROWS_WITH(Resolution{config}, "vamm: velocity_limits = 0: must be > 0");
+}
+
+TEST_CASE("solve() allocates nothing for fixed sizes, for 2 and 3 base rows") {
+  std::mt19937 rng(9);
+  const Matrix6x11 j = random_jacobian(rng);
+  const Eigen::Matrix<double, 3, kInputs> jb3 = Eigen::Matrix<double, 3, kInputs>::Random() * 0.05;
+  Resolution resolution{Resolution::Config{}};
+  const Vector6 xe = random_vector<6>(rng);
+
+  const int before = eigen_assertion_failures.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  const vamm::Status feasible =
+      resolution.solve(j, random_base_jacobian(rng), xe, Eigen::Vector2d(0.01, 0.02));
+  const vamm::Status three_rows = resolution.solve(j, jb3, xe, Eigen::Vector3d(0.01, 0.02, 0.0));
+  const vamm::Status singular =
+      resolution.solve(j, Matrix2x11(j.topRows<2>()), xe, Eigen::Vector2d(0.01, 0.02));
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(feasible == vamm::Status::Ok);
+  CHECK(three_rows == vamm::Status::Ok);
+  CHECK(singular == vamm::Status::Ok);
+  CHECK(eigen_assertion_failures.load() == before);
+
+  // The detector works: a dynamic allocation under the same guard is counted.
+  Eigen::internal::set_is_malloc_allowed(false);
+  Eigen::VectorXd heap(16);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(eigen_assertion_failures.load() > before);
+  (void)heap;
+}
+
+TEST_CASE("float instantiates and agrees with double; dynamic sizes agree with fixed ones") {
+  std::mt19937 rng(10);
+  const Matrix6x11 j = random_jacobian(rng);
+  const Matrix2x11 jb = random_base_jacobian(rng);
+  const Vector6 xe = random_vector<6>(rng);
+  const Eigen::Vector2d xb(0.02, -0.01);
+  Resolution fixed{Resolution::Config{}};
+  REQUIRE(fixed.solve(j, jb, xe, xb) == vamm::Status::Ok);
+
+  vamm::PrioritizedResolution<float, kInputs> single{vamm::PrioritizedResolution<float, kInputs>::Config{}};
+  REQUIRE(single.solve(j.cast<float>(), jb.cast<float>(), xe.cast<float>(), xb.cast<float>()) ==
+          vamm::Status::Ok);
+  CHECK((single.result().velocity.cast<double>() - fixed.result().velocity).norm() <
+        1e-3 * fixed.result().velocity.norm());
+
+  using Dynamic = vamm::PrioritizedResolution<double, Eigen::Dynamic>;
+  Dynamic dynamic{Dynamic::Config(kInputs)};
+  REQUIRE(dynamic.solve(Eigen::MatrixXd(j), Eigen::MatrixXd(jb), Eigen::VectorXd(xe), Eigen::VectorXd(xb)) ==
+          vamm::Status::Ok);
+  CHECK((dynamic.result().velocity - fixed.result().velocity).norm() < 1e-12);
+}
