@@ -1,0 +1,167 @@
+#pragma once
+// End-effector wrench from joint torques (Sec. 4.1, the paper's approach; REFERENCE section 6):
+//   J^T f_ext = tau_model - tau_measured,   f_ext = (J^T)^+ (tau_model - tau_measured)
+// with (J^T)^+ = (J J^T + lambda^2 I)^-1 J, damped near singularities, then low-pass filtered.
+//   tau_measured: the joint torques the drives deliver to the links (joint torque sensors);
+//   tau_model:    the robot's model torques for the observed motion, M(q) q'' + C(q, q') q' + g(q);
+//   J:            geometric Jacobian 6 x n at the tool point, world axes, rows [v; w].
+// The sign makes f_ext the wrench the environment exerts on the robot (DESIGN.md): a push on the tool
+// along +x gives f_ext(0) > 0. The tool's weight is removed because the model torques include the tool.
+// Fixed size, noexcept and allocation-free: fit for the 1 kHz loop.
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <cmath>
+
+#include "vamm/error.hpp"
+#include "vamm/status.hpp"
+
+namespace vamm {
+
+template <typename Scalar_>
+struct WrenchEstimatorConfig {
+  using Scalar = Scalar_;
+  // Adaptive damping (Maciejewski and Klein): lambda = 0 while the smallest singular value of J is at or
+  // above damping_threshold, then lambda^2 = (1 - (sigma_min / threshold)^2) max_damping^2.
+  Scalar damping_threshold = Scalar(0.04);
+  Scalar max_damping = Scalar(0.04);
+  // First-order low-pass on the wrench; 0 disables it. 20 Hz keeps the phase lag at the admittance
+  // loop's few-hertz band small (under 10 degrees at 3 Hz) while attenuating torque-sensor noise.
+  Scalar cutoff_hz = Scalar(20);
+
+  Validation validate() const noexcept {
+    if (!std::isfinite(damping_threshold) || damping_threshold < Scalar(0))
+      return Validation::failure("damping_threshold", double(damping_threshold), "must be finite and >= 0");
+    if (!std::isfinite(max_damping) || max_damping < Scalar(0))
+      return Validation::failure("max_damping", double(max_damping), "must be finite and >= 0");
+    if (!std::isfinite(cutoff_hz) || cutoff_hz < Scalar(0))
+      return Validation::failure("cutoff_hz", double(cutoff_hz), "must be finite and >= 0 (0: no filter)");
+    return {};
+  }
+};
+
+template <typename Scalar_, int Joints_>
+class WrenchEstimator {
+  static_assert(Joints_ > 0, "WrenchEstimator needs a fixed, positive number of joints");
+
+ public:
+  using Scalar = Scalar_;
+  static constexpr int kJoints = Joints_;
+  using Config = WrenchEstimatorConfig<Scalar>;
+  using JointVector = Eigen::Matrix<Scalar, Joints_, 1>;
+  using Jacobian = Eigen::Matrix<Scalar, 6, Joints_>;
+  using Wrench = Eigen::Matrix<Scalar, 6, 1>;
+
+  explicit WrenchEstimator(const Config& config = Config())
+      : config_(config), validation_(config.validate()) {
+    require(validation_);
+    reset();
+  }
+
+  Validation validate() const noexcept { return validation_; }
+  const Config& config() const noexcept { return config_; }
+
+  // Forget the filter state; the next update starts the filter at its own raw estimate.
+  void reset() noexcept {
+    raw_.setZero();
+    filtered_.setZero();
+    filter_started_ = false;
+    sigma_min_ = Scalar(0);
+    damping_ = Scalar(0);
+    eigenvector_.setConstant(Scalar(1) / std::sqrt(Scalar(6)));
+  }
+
+  // One sample. On any error the estimate and the filter are left as they were.
+  template <typename DerivedMeasured, typename DerivedModel, typename DerivedJacobian>
+  Status update(const Eigen::MatrixBase<DerivedMeasured>& tau_measured,
+                const Eigen::MatrixBase<DerivedModel>& tau_model,
+                const Eigen::MatrixBase<DerivedJacobian>& jacobian, Scalar dt) noexcept {
+    if (!validation_.valid()) return Status::InvalidConfiguration;
+    if (!std::isfinite(dt) || !(dt > Scalar(0))) return Status::InvalidTimeStep;
+    if (!tau_measured.allFinite() || !tau_model.allFinite() || !jacobian.allFinite())
+      return Status::NonFiniteInput;
+
+    const JointVector tau_external = tau_model - tau_measured;
+    const Jacobian j = jacobian;
+    const Eigen::Matrix<Scalar, 6, 6> gram = j.lazyProduct(j.transpose());
+
+    Scalar sigma_min = Scalar(0);
+    Eigen::Matrix<Scalar, 6, 1> eigenvector = eigenvector_;
+    smallest_singular_value(gram, sigma_min, eigenvector);
+    const Scalar damping2 = damping_squared(sigma_min);
+
+    const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> factor(gram +
+                                                         damping2 * Eigen::Matrix<Scalar, 6, 6>::Identity());
+    if (factor.info() != Eigen::Success) return Status::NumericalFailure;
+    const Wrench raw = factor.solve(j.lazyProduct(tau_external));
+    if (!raw.allFinite()) return Status::NumericalFailure;
+
+    raw_ = raw;
+    filtered_ = filter_started_ ? Wrench(filtered_ + smoothing(dt) * (raw - filtered_)) : raw;
+    filter_started_ = true;
+    sigma_min_ = sigma_min;
+    damping_ = std::sqrt(damping2);
+    eigenvector_ = eigenvector;
+    return Status::Ok;
+  }
+
+  // Filtered estimate of f_ext = [f; tau] at the tool point, world axes.
+  const Wrench& wrench() const noexcept { return filtered_; }
+  // The same before the low-pass filter.
+  const Wrench& raw_wrench() const noexcept { return raw_; }
+  // Smallest singular value of J and the damping lambda of the last update.
+  Scalar sigma_min() const noexcept { return sigma_min_; }
+  Scalar damping() const noexcept { return damping_; }
+
+ private:
+  Scalar damping_squared(Scalar sigma_min) const noexcept {
+    if (!(sigma_min < config_.damping_threshold)) return Scalar(0);
+    const Scalar ratio = sigma_min / config_.damping_threshold;
+    return (Scalar(1) - ratio * ratio) * config_.max_damping * config_.max_damping;
+  }
+
+  // Exact discretization of the first-order low-pass y' = 2 pi fc (x - y) over one sample.
+  Scalar smoothing(Scalar dt) const noexcept {
+    if (config_.cutoff_hz == Scalar(0)) return Scalar(1);
+    return Scalar(1) - std::exp(-Scalar(2) * Scalar(EIGEN_PI) * config_.cutoff_hz * dt);
+  }
+
+  // sigma_min(J)^2 = lambda_min(J J^T) by inverse iteration on the Gram matrix (a slightly shifted copy,
+  // so that an exactly singular J still factors), warm-started from the previous eigenvector: the
+  // configuration moves little between samples, so a few iterations suffice. No eigensolver: those
+  // reference the heap even for fixed sizes.
+  static void smallest_singular_value(const Eigen::Matrix<Scalar, 6, 6>& gram, Scalar& sigma_min,
+                                      Eigen::Matrix<Scalar, 6, 1>& eigenvector) noexcept {
+    constexpr int kIterations = 4;
+    const Scalar scale = gram.trace();
+    if (!(scale > Scalar(0))) {
+      sigma_min = Scalar(0);
+      return;
+    }
+    const Scalar shift = scale * Eigen::NumTraits<Scalar>::epsilon() * Scalar(16);
+    const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> factor(gram +
+                                                         shift * Eigen::Matrix<Scalar, 6, 6>::Identity());
+    if (factor.info() != Eigen::Success) {
+      sigma_min = Scalar(0);
+      return;
+    }
+    for (int i = 0; i < kIterations; ++i) {
+      const Eigen::Matrix<Scalar, 6, 1> next = factor.solve(eigenvector);
+      const Scalar norm = next.norm();
+      if (!(norm > Scalar(0)) || !std::isfinite(norm)) break;
+      eigenvector = next / norm;
+    }
+    const Scalar rayleigh = eigenvector.dot(gram.lazyProduct(eigenvector));
+    sigma_min = std::sqrt(rayleigh > Scalar(0) ? rayleigh : Scalar(0));
+  }
+
+  Config config_;
+  Validation validation_;
+  Wrench raw_;
+  Wrench filtered_;
+  bool filter_started_ = false;
+  Scalar sigma_min_ = Scalar(0);
+  Scalar damping_ = Scalar(0);
+  Eigen::Matrix<Scalar, 6, 1> eigenvector_;
+};
+
+}  // namespace vamm
