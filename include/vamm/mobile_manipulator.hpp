@@ -145,9 +145,7 @@ class MobileManipulator {
   // [G_b, 0] of eq. 3 into `out` (Rows_ x inputs()), allocation-free also for a dynamic-size arm.
   template <int Rows_, typename Derived_>
   void base_task_jacobian(const BaseTaskRows<Rows_>& selection,
-                          const Eigen::MatrixBase<Derived_>& out) const noexcept {
-    // Eigen's documented way to write through a MatrixBase parameter that may be an expression.
-    auto& jacobian = const_cast<Eigen::MatrixBase<Derived_>&>(out);
+                          Eigen::MatrixBase<Derived_>& jacobian) const noexcept {
     eigen_assert(jacobian.rows() == Rows_ && jacobian.cols() == inputs());
     jacobian.setZero();
     for (int r = 0; r < Rows_; ++r)
@@ -164,8 +162,7 @@ class MobileManipulator {
   // q' = [G(q_b) v_b; v_m]: what integrating the inputs moves (at the last update's q_b).
   template <typename DerivedV_, typename DerivedRates_>
   void coordinate_rates(const Eigen::MatrixBase<DerivedV_>& v,
-                        const Eigen::MatrixBase<DerivedRates_>& out) const noexcept {
-    auto& rates = const_cast<Eigen::MatrixBase<DerivedRates_>&>(out);
+                        Eigen::MatrixBase<DerivedRates_>& rates) const noexcept {
     eigen_assert(v.size() == inputs() && rates.size() == coordinates());
     rates.template head<kBaseCoordinates>().noalias() =
         base_constraint_.lazyProduct(v.template head<kBaseInputs>());
