@@ -1,0 +1,49 @@
+// The full 1 kHz cycle on the Gen3 mecanum WMM (10 coordinates, 11 inputs): kinematics and Jacobian,
+// the variable 6-DoF admittance (eq. 10-17, 22), the PD task velocities (eq. 9) and eq. 6 with
+// adaptive damping on both levels and velocity limits. Compare with BM_KdlPinvNso/wmm, which does
+// less (one pseudo-inverse and a joint-centring null-space task) on the same robot.
+#include "bench_support.hpp"
+#include "fixture.hpp"
+#include "vamm/controller.hpp"
+
+namespace {
+
+using Controller = vamm::Controller<vamm::bench::Wmm, vamm::VariableGains<double>, 2>;
+
+void BM_ControllerStep_wmm(benchmark::State& state) {
+  vamm::bench::Wmm wmm = vamm::bench::make_wmm();
+  Eigen::Matrix<double, vamm::bench::kWmmCoordinates, 1> q = vamm::bench::wmm_test_configuration();
+  if (!vamm::ok(wmm.update(q))) return state.SkipWithError("update failed");
+  Controller::Config config;
+  config.admittance = vamm::paper_variable_parameters<double>();
+  Controller controller(wmm, config);
+
+  // The EE reference a little ahead of the tool and turned by a few degrees, moving; a door push.
+  vamm::Pose<double> reference;
+  reference.position = wmm.ee_pose().translation() + Eigen::Vector3d(0.01, -0.005, 0.003);
+  reference.orientation =
+      Eigen::Quaterniond(wmm.ee_pose().linear()) * vamm::from_euler_xyz(0.02, -0.03, 0.05);
+  controller.reset(reference);
+  vamm::Twist<double> reference_twist = vamm::bench::ee_test_twist();
+  vamm::Wrench<double> wrench;
+  wrench << 12.0, -6.0, 3.0, 0.8, -0.4, 0.3;
+  Eigen::Vector2d base_reference = q.head<2>() + Eigen::Vector2d(0.02, 0.01);
+  Eigen::Vector2d base_rate(0.1, -0.05);
+  double dt = 1e-3;
+  vamm::Status status = vamm::Status::Ok;
+  const vamm::bench::AllocationProbe probe;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(q);
+    benchmark::DoNotOptimize(wrench);
+    benchmark::DoNotOptimize(reference);
+    benchmark::DoNotOptimize(dt);
+    status = controller.step(q, wrench, reference, reference_twist, base_reference, base_rate, dt);
+    benchmark::DoNotOptimize(controller.command().data());
+  }
+  probe.report(state, vamm::bench::Role::Ours);
+  if (!vamm::ok(status)) state.SkipWithError(vamm::to_string(status));
+}
+
+}  // namespace
+
+BENCHMARK(BM_ControllerStep_wmm)->Name("BM_ControllerStep/wmm");
