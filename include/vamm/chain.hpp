@@ -43,9 +43,18 @@ struct ChainJoint {
 namespace detail {
 
 // Fixed-size chains keep everything in std::array; Eigen::Dynamic chains size std::vector once, in
-// the constructor.
+// the constructor. A specialization rather than std::conditional_t: the latter names
+// std::array<T_, -1> for Dynamic chains, which clang rejects.
 template <typename T_, int Count_>
-using KinematicsList = std::conditional_t<Count_ == Eigen::Dynamic, std::vector<T_>, std::array<T_, Count_>>;
+struct KinematicsListOf {
+  using type = std::array<T_, static_cast<std::size_t>(Count_)>;
+};
+template <typename T_>
+struct KinematicsListOf<T_, Eigen::Dynamic> {
+  using type = std::vector<T_>;
+};
+template <typename T_, int Count_>
+using KinematicsList = typename KinematicsListOf<T_, Count_>::type;
 
 template <typename T_>
 void kinematics_resize(std::vector<T_>& list, int count) {
