@@ -108,7 +108,7 @@ TEST_CASE("eq. 13: alpha is 0 at zero force and rises toward, never reaching, 1"
     CHECK(law.alpha()(1) == Approx((f * f / 9) / (1.0 + f * f / 9)).epsilon(1e-12));
     previous = alpha;
   }
-  // REFERENCE: xi = 80 N^2 gives alpha = 1/2 at |f| = sqrt(80) = 8.94 N.
+  // xi = 80 N^2 gives alpha = 1/2 at |f| = sqrt(80) = 8.94 N.
   law.reset();
   law.adapt(force(std::sqrt(80.0)), rest, 1e-3);
   CHECK(law.alpha()(0) == Approx(0.5));
@@ -151,7 +151,8 @@ TEST_CASE("eq. 14-17: K = (1 - alpha) K0, B from eq. 15 saturated at b_min, M = 
   }
 }
 
-TEST_CASE("REFERENCE check of eq. 15-17: the translational damping reaches b_min at 14 N, M falls to 50") {
+TEST_CASE(
+    "eq. 15-17 with the Sec. 4.3 values: the translational damping reaches b_min at 14 N, M falls to 50") {
   vamm::VariableGains<double> law(unfiltered());
   law.adapt(force(14.0), vamm::AdmittanceError<double>{}, 1e-3);
   CHECK(law.gains().translational.damping(0) == Approx(100.0));
