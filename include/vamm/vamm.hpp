@@ -4,3 +4,19 @@
 #include "vamm/error.hpp"
 #include "vamm/status.hpp"
 #include "vamm/version.hpp"
+
+#include "vamm/pose.hpp"
+#include "vamm/quaternion.hpp"
+
+#include "vamm/admittance_state.hpp"
+#include "vamm/gains.hpp"
+#include "vamm/lyapunov_monitor.hpp"
+#include "vamm/admittance.hpp"
+
+#include "vamm/base.hpp"
+#include "vamm/chain.hpp"
+#include "vamm/gen3.hpp"
+#include "vamm/mobile_manipulator.hpp"
+#include "vamm/redundancy.hpp"
+
+#include "vamm/estimation.hpp"
