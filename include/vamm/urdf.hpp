@@ -93,8 +93,14 @@ inline std::vector<::urdf::JointConstSharedPtr> joints_between(const ::urdf::Mod
     if (!link->parent_joint)
       fail(source, "no path from link '" + root + "' down to link '" + tip + "' ('" + tip +
                        "' does not descend from '" + root + "')");
+    // urdfdom accepts a joint whose parent is its own child (or a longer cycle): a walk up the tree
+    // longer than the number of links has gone round one, and would otherwise never end.
+    if (path.size() >= model.links_.size())
+      fail(source, "the parent joints above link '" + tip + "' form a cycle (joint '" +
+                       link->parent_joint->name + "')");
     path.push_back(link->parent_joint);
     link = model.getLink(link->parent_joint->parent_link_name);
+    if (!link) fail(source, "joint '" + path.back()->name + "' has an unknown parent link");
   }
   std::reverse(path.begin(), path.end());
   return path;
