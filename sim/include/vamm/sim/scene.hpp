@@ -1,0 +1,46 @@
+#pragma once
+// Scenes composed from the model files in sim/models: the WMM, optionally the default door, and box
+// obstacles on the ground placed by parameters. compose_scene_xml() writes the top-level MJCF that
+// includes the model files; Simulation loads it and then places the door.
+#include <string>
+#include <vector>
+
+namespace vamm::sim {
+
+// The models directory compiled in (the source tree's sim/models), unless the environment variable
+// VAMM_MODELS_DIR names another; every loader also takes an explicit directory.
+std::string default_models_dir();
+
+// A box standing on the floor: centre (x, y) in the world, yaw about z, full side lengths (m).
+struct BoxObstacle {
+  double x = 0.0;
+  double y = 0.0;
+  double yaw = 0.0;
+  double length = 0.3;  // along its own x
+  double width = 0.5;   // along its own y
+  double height = 0.25;
+};
+
+// Where the door's hinge axis meets the floor, and the door frame's yaw (door.xml explains its axes).
+struct DoorPlacement {
+  double x = 2.2;
+  double y = 0.7;
+  double yaw = -1.5707963267948966;
+};
+
+struct SceneSpec {
+  bool door = true;
+  DoorPlacement door_placement;
+  std::vector<BoxObstacle> obstacles;
+
+  // The door-opening scene of scene_door.xml: door ahead, one box on the straight path to it.
+  static SceneSpec door_opening();
+  // The hand-guiding scene of scene_hand_guiding.xml: the WMM alone.
+  static SceneSpec hand_guiding();
+};
+
+// The top-level MJCF text of a scene; its <include> files are resolved next to the file it is loaded as
+// (Physics::from_xml with a path inside the models directory).
+std::string compose_scene_xml(const SceneSpec& spec);
+
+}  // namespace vamm::sim

@@ -1,0 +1,258 @@
+#pragma once
+// The WMM harness: a scene with the mecanum WMM (and the door, obstacles), stepped at 1 kHz control.
+//   Commands: wheel speeds mapped through the base model's G(q_b) onto the planar base's force-limited
+//   velocity servos, and arm joint velocities onto the Gen3's velocity servos (velocity and effort
+//   limits of the Gen3; the arm adds its own model's bias torque as a feedforward, see wmm.xml).
+//   Measurements: joint torques as the robot reads them (its own imperfect model, sensor noise, bias,
+//   delay), the wrench estimated from them (vamm::WrenchEstimator), and the ground truth of a wrist
+//   force/torque site sensor, all in the DESIGN.md convention: f_ext on the robot, tool point, world axes.
+//   Environment: door and lever angles, the latch, the grasp weld, a simulated operator, obstacle clearance.
+// Generalized coordinates follow DESIGN.md: q = [x, y, theta, q_1 .. q_7].
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "vamm/base.hpp"
+#include "vamm/estimation.hpp"
+#include "vamm/pose.hpp"
+#include "vamm/sim/operator.hpp"
+#include "vamm/sim/physics.hpp"
+#include "vamm/sim/scene.hpp"
+#include "vamm/status.hpp"
+
+namespace vamm::sim {
+
+constexpr int kArmJoints = 7;
+constexpr int kBaseCoordinates = 3;
+constexpr int kCoordinates = kBaseCoordinates + kArmJoints;
+
+using Vector3 = Eigen::Matrix<double, 3, 1>;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using ArmVector = Eigen::Matrix<double, kArmJoints, 1>;
+using Coordinates = Eigen::Matrix<double, kCoordinates, 1>;
+using ArmJacobian = Eigen::Matrix<double, 6, kArmJoints>;
+
+// The robot's own dynamic model differs from the simulated robot: each arm link's (and the tool's)
+// mass is scaled by a factor drawn uniformly in [1 - mass_fraction, 1 + mass_fraction] (inertia with it),
+// and its centre of mass moved by up to com_offset in a random direction. The robot uses that model
+// both for its gravity feedforward and for the model torques of the estimator.
+struct ModelErrors {
+  double mass_fraction = 0.05;
+  double com_offset = 0.005;
+};
+
+// Joint torques as the robot reads them: the true output-side torque plus a bias per joint (drawn
+// once per trial, uniformly in [-bias_max, bias_max]) plus white Gaussian noise of noise_std, delivered
+// delay_cycles control cycles late. Defaults: strain-gauge joint torque sensors of a 39 N m actuator
+// resolve about 0.1 N m and drift by a few tenths of a N m between zero calibrations (0.05 and 0.1 N m
+// for the 9 N m wrist actuators); the Gen3's 1 kHz low-level loop returns the feedback of the previous
+// cycle (one cycle). Together with the model errors these give wrench errors of the order of the
+// paper's Table 3 (a few newtons at most, about 1-2 N RMS); tests/integration/test_sim_estimation.cpp
+// measures them.
+struct TorqueSensorNoise {
+  ArmVector noise_std = (ArmVector() << 0.1, 0.1, 0.1, 0.1, 0.05, 0.05, 0.05).finished();
+  ArmVector bias_max = (ArmVector() << 0.3, 0.3, 0.3, 0.3, 0.1, 0.1, 0.1).finished();
+  int delay_cycles = 1;
+};
+
+// Where the model torques' accelerations come from: MuJoCo's own qacc (exact, for tests), or the
+// difference of the joint velocities around the measurement, (q'(t + h) - q'(t)) / h, as a robot with
+// only encoders has them (available one cycle late, which the measurement is anyway).
+enum class AccelerationSource { Simulator, FiniteDifference };
+
+struct SimulationOptions {
+  std::string models_dir;  // empty: default_models_dir()
+  std::uint64_t seed = 1;
+  double control_period = 0.001;
+  ModelErrors model_errors;
+  TorqueSensorNoise torque_noise;
+  AccelerationSource acceleration = AccelerationSource::FiniteDifference;
+  WrenchEstimatorConfig<double> estimator;
+  bool bias_feedforward = true;
+
+  // No model errors, no torque noise, bias or delay, MuJoCo's accelerations, no filter: the estimate
+  // then equals the true external wrench (up to the solver's precision).
+  static SimulationOptions ideal();
+};
+
+// Everything measured at one instant (the state the last physics step's dynamics were computed at).
+struct Measurement {
+  double time = 0.0;
+  Coordinates q = Coordinates::Zero();
+  Coordinates qd = Coordinates::Zero();
+  ArmVector tau_true = ArmVector::Zero();    // torque the drives deliver to the links (output side)
+  ArmVector tau_sensor = ArmVector::Zero();  // as read: + bias + noise, delayed
+  ArmVector tau_model = ArmVector::Zero();   // the robot's model torques M q'' + C q' + g
+  ArmJacobian jacobian = ArmJacobian::Zero();
+  Vector6 sensor_wrench = Vector6::Zero();     // wrist F/T sensor, converted, tool weight removed
+  Vector6 applied_wrench = Vector6::Zero();    // operator + apply_tool_wrench, at the tool point
+  Vector6 estimated_wrench = Vector6::Zero();  // WrenchEstimator, filtered
+  Vector6 estimated_raw = Vector6::Zero();     // WrenchEstimator before the filter
+  Status estimator_status = Status::Ok;
+};
+
+// The arm's mounting on the base and the base's wheel geometry, as wmm.xml states them.
+struct WmmGeometry {
+  double wheel_radius = 0.0;
+  double half_length = 0.0;
+  double half_width = 0.0;
+  Vector3 mount_position = Vector3::Zero();  // arm base in the mobile-base frame
+  double mount_yaw = 0.0;
+  double tool_length = 0.0;  // flange to tool point along the flange z axis
+};
+
+class Simulation {
+ public:
+  // The paper's q0 = [0, 0, 0, 0, 0, 0, 53 deg, 0, 37 deg, 0].
+  static Coordinates paper_q0();
+
+  explicit Simulation(const SceneSpec& scene = SceneSpec::door_opening(),
+                      const SimulationOptions& options = SimulationOptions());
+  // Any MJCF file with the WMM's named elements (the door is optional).
+  Simulation(const std::string& mjcf_path, const SimulationOptions& options = SimulationOptions());
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  // Back to q (default q0) at rest, door closed and latched, grasp open, operator and applied wrench
+  // removed, measurement history cleared. The trial's random draws (model errors, biases) stay.
+  void reset();
+  void reset(const Coordinates& q);
+  void reset_keyframe(const std::string& name);
+  // New random draws (model errors, torque biases, noise stream) for the next trial.
+  void randomize(std::uint64_t seed);
+
+  // Servo targets, held until changed: base rates [x', y', theta'] (world) and arm joint velocities.
+  void set_base_rates(const Vector3& rates);
+  void set_arm_velocities(const ArmVector& velocities);
+  // v = [v_b; v_m] through any base model: base rates = G(q_b) v_b at the current base pose (eq. 1).
+  template <typename Base_, typename Derived_>
+  void command(const Base_& base, const Eigen::MatrixBase<Derived_>& v) {
+    static_assert(Derived_::RowsAtCompileTime == Base_::kInputs + kArmJoints, "v must be [v_b; v_m]");
+    const Vector3 q_b = base_pose();
+    set_base_rates(base.G(q_b) * v.template head<Base_::kInputs>());
+    set_arm_velocities(v.template tail<kArmJoints>());
+  }
+  // The scene's own base as a library model (wheel geometry from wmm.xml).
+  MecanumBase<double> mecanum_base() const;
+
+  // One control period (1 ms unless options say otherwise): the physics steps it takes, then the
+  // measurement of the instant the last of them started at. Throws DivergenceError.
+  void step();
+
+  double time() const;
+  double control_period() const { return options_.control_period; }
+  Vector3 base_pose() const;
+  Vector3 base_rates() const;
+  ArmVector arm_positions() const;
+  ArmVector arm_velocities() const;
+  ArmVector arm_torques() const;  // total torque of each arm drive in the last step (servo + feedforward)
+  Coordinates q() const;
+  Coordinates qd() const;
+  Pose<double> tool_pose() const;
+  Vector6 tool_twist() const;        // [v; w] of the tool point, world axes
+  ArmJacobian arm_jacobian() const;  // at the current state, tool point, world axes, rows [v; w]
+
+  const Measurement& measurement() const noexcept { return measurement_; }
+
+  // A wrench the environment exerts on the robot at the tool point (world axes), held until changed.
+  void apply_tool_wrench(const Vector6& wrench);
+  // The operator grabs the tool where it is now; its wrench is applied every physics step.
+  void attach_operator(const Operator& hand);
+  void detach_operator();
+  const std::optional<Operator>& hand() const noexcept { return operator_; }
+
+  bool has_door() const noexcept { return door_hinge_dof_ >= 0; }
+  double door_angle() const;
+  double lever_angle() const;
+  bool latched() const;
+  // Position (m) and angle (rad) of the tool frame from the lever's grasp frame.
+  double grasp_distance() const;
+  double grasp_angle() const;
+  // Engage the grasp weld if the tool is within tolerance of the grasp frame; returns whether it did.
+  bool try_grasp();
+  void release_grasp();
+  bool grasped() const;
+  // Engage the grasp by itself as soon as the tool comes within tolerance.
+  void set_auto_grasp(bool enabled) { auto_grasp_ = enabled; }
+
+  // Smallest horizontal distance between the chassis footprint and any obstacle footprint (m; 0 when
+  // they overlap); +infinity without obstacles.
+  double base_obstacle_clearance() const;
+
+  const WmmGeometry& geometry() const noexcept { return geometry_; }
+  const SimulationOptions& options() const noexcept { return options_; }
+  Physics& physics() noexcept { return physics_; }
+  const Physics& physics() const noexcept { return physics_; }
+
+ private:
+  class RobotModel;
+
+  Simulation(Physics physics, const SimulationOptions& options, const DoorPlacement* door);
+  void bind_elements();
+  void read_geometry();
+  void place_door(const DoorPlacement& placement);
+  void clear_history();
+  void before_dynamics();
+  void after_dynamics(bool last_of_period);
+  void update_latch();
+  void measure();
+  Vector6 converted_sensor_wrench() const;
+  Vector6 tool_wrench_to_xfrc(const Vector6& wrench) const;
+
+  Physics physics_;
+  SimulationOptions options_;
+  std::unique_ptr<RobotModel> robot_model_;
+  WrenchEstimator<double, kArmJoints> estimator_;
+  std::mt19937_64 random_;
+  ArmVector torque_bias_ = ArmVector::Zero();
+  std::vector<ArmVector> torque_history_;
+  std::size_t history_next_ = 0;
+  std::size_t history_count_ = 0;
+  int substeps_ = 1;
+  Measurement measurement_;
+  std::vector<double> bias_;
+  std::vector<double> acceleration_;
+  std::vector<double> model_torque_;
+  std::vector<double> previous_qvel_;
+
+  Vector3 base_rate_targets_ = Vector3::Zero();
+  ArmVector arm_velocity_targets_ = ArmVector::Zero();
+  Vector6 applied_wrench_ = Vector6::Zero();
+  std::optional<Operator> operator_;
+  bool auto_grasp_ = false;
+  WmmGeometry geometry_;
+
+  int base_qpos_[kBaseCoordinates] = {};
+  int base_dof_[kBaseCoordinates] = {};
+  int base_actuator_[kBaseCoordinates] = {};
+  int arm_qpos_[kArmJoints] = {};
+  int arm_dof_[kArmJoints] = {};
+  int arm_actuator_[kArmJoints] = {};
+  double arm_effort_[kArmJoints] = {};
+  int tool_body_ = -1;
+  int tool_site_ = -1;
+  int sensor_site_ = -1;
+  int force_sensor_adr_ = -1;
+  int torque_sensor_adr_ = -1;
+  int chassis_geom_ = -1;
+  std::vector<int> obstacle_geoms_;
+  int door_hinge_dof_ = -1;
+  int door_hinge_qpos_ = -1;
+  int lever_qpos_ = -1;
+  int latch_eq_ = -1;
+  int grasp_eq_ = -1;
+  int grasp_site_ = -1;
+  int lever_body_ = -1;
+  double latch_release_ = 0.0;
+  double latch_engage_ = 0.0;
+  double grasp_tolerance_distance_ = 0.0;
+  double grasp_tolerance_angle_ = 0.0;
+};
+
+}  // namespace vamm::sim

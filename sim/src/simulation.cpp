@@ -1,0 +1,558 @@
+#include "vamm/sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "robot_model.hpp"
+
+namespace vamm::sim {
+
+namespace {
+
+constexpr const char* kBaseJoints[kBaseCoordinates] = {"base_x", "base_y", "base_yaw"};
+constexpr const char* kArmJointNames[kArmJoints] = {"joint_1", "joint_2", "joint_3", "joint_4",
+                                                    "joint_5", "joint_6", "joint_7"};
+
+std::vector<double> numeric(const Physics& physics, const std::string& name, int size) {
+  const mjModel* m = physics.model();
+  const int id = physics.require_id(mjOBJ_NUMERIC, name);
+  if (m->numeric_size[id] != size)
+    throw SimulationError("'" + physics.source() + "': numeric '" + name + "' must have " +
+                          std::to_string(size) + " values");
+  return std::vector<double>(m->numeric_data + m->numeric_adr[id],
+                             m->numeric_data + m->numeric_adr[id] + size);
+}
+
+Eigen::Matrix3d matrix(const double* row_major) {
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(row_major);
+}
+
+Eigen::Quaterniond quaternion_of(const double* row_major) { return Eigen::Quaterniond(matrix(row_major)); }
+
+// A box footprint on the floor: its four corners, counter-clockwise.
+struct Footprint {
+  Eigen::Vector2d corner[4];
+};
+
+Footprint footprint(const mjModel* m, const mjData* d, int geom) {
+  const Eigen::Matrix3d r = matrix(d->geom_xmat + 9 * geom);
+  const Eigen::Vector2d centre(d->geom_xpos[3 * geom], d->geom_xpos[3 * geom + 1]);
+  const Eigen::Vector2d ax = r.block<2, 1>(0, 0).normalized() * m->geom_size[3 * geom];
+  const Eigen::Vector2d ay = r.block<2, 1>(0, 1).normalized() * m->geom_size[3 * geom + 1];
+  return Footprint{{centre + ax + ay, centre - ax + ay, centre - ax - ay, centre + ax - ay}};
+}
+
+// Separating-axis test of two convex quadrilaterals.
+bool overlapping(const Footprint& a, const Footprint& b) {
+  for (const Footprint* shape : {&a, &b}) {
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector2d edge = shape->corner[(i + 1) % 4] - shape->corner[i];
+      const Eigen::Vector2d axis(-edge.y(), edge.x());
+      double min_a = std::numeric_limits<double>::infinity(), max_a = -min_a, min_b = min_a, max_b = -min_a;
+      for (int k = 0; k < 4; ++k) {
+        min_a = std::min(min_a, axis.dot(a.corner[k]));
+        max_a = std::max(max_a, axis.dot(a.corner[k]));
+        min_b = std::min(min_b, axis.dot(b.corner[k]));
+        max_b = std::max(max_b, axis.dot(b.corner[k]));
+      }
+      if (max_a < min_b || max_b < min_a) return false;
+    }
+  }
+  return true;
+}
+
+double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + t * ab - p).norm();
+}
+
+// Disjoint convex polygons: the closest pair always involves a corner of one and an edge of the other.
+double footprint_distance(const Footprint& a, const Footprint& b) {
+  if (overlapping(a, b)) return 0.0;
+  double distance = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 4; ++k) {
+      distance = std::min(distance, point_segment_distance(a.corner[i], b.corner[k], b.corner[(k + 1) % 4]));
+      distance = std::min(distance, point_segment_distance(b.corner[i], a.corner[k], a.corner[(k + 1) % 4]));
+    }
+  return distance;
+}
+
+bool is_descendant(const mjModel* m, int body, int ancestor) {
+  for (int b = m->body_parentid[body]; b > 0; b = m->body_parentid[b])
+    if (b == ancestor) return true;
+  return false;
+}
+
+}  // namespace
+
+SimulationOptions SimulationOptions::ideal() {
+  SimulationOptions options;
+  options.model_errors = ModelErrors{0.0, 0.0};
+  options.torque_noise.noise_std.setZero();
+  options.torque_noise.bias_max.setZero();
+  options.torque_noise.delay_cycles = 0;
+  options.acceleration = AccelerationSource::Simulator;
+  options.estimator.cutoff_hz = 0.0;
+  return options;
+}
+
+Coordinates Simulation::paper_q0() {
+  Coordinates q = Coordinates::Zero();
+  constexpr double degree = double(EIGEN_PI) / 180.0;
+  q(6) = 53.0 * degree;
+  q(8) = 37.0 * degree;
+  return q;
+}
+
+namespace {
+
+std::string models_dir_of(const SimulationOptions& options) {
+  return options.models_dir.empty() ? default_models_dir() : options.models_dir;
+}
+
+}  // namespace
+
+Simulation::Simulation(const SceneSpec& scene, const SimulationOptions& options)
+    : Simulation(Physics::from_xml(compose_scene_xml(scene), models_dir_of(options) + "/vamm_scene.xml"),
+                 options, scene.door ? &scene.door_placement : nullptr) {}
+
+Simulation::Simulation(const std::string& mjcf_path, const SimulationOptions& options)
+    : Simulation(Physics::from_file(mjcf_path), options, nullptr) {}
+
+Simulation::Simulation(Physics physics, const SimulationOptions& options, const DoorPlacement* door)
+    : physics_(std::move(physics)), options_(options), estimator_(options.estimator) {
+  const double ratio = options_.control_period / physics_.timestep();
+  substeps_ = static_cast<int>(std::lround(ratio));
+  if (substeps_ < 1 || std::abs(ratio - substeps_) > 1e-9)
+    throw SimulationError("control_period = " + std::to_string(options_.control_period) +
+                          " s must be a whole multiple of the model's timestep " +
+                          std::to_string(physics_.timestep()) + " s");
+  if (options_.torque_noise.delay_cycles < 0)
+    throw SimulationError("torque_noise.delay_cycles = " +
+                          std::to_string(options_.torque_noise.delay_cycles) + " must be >= 0");
+  bind_elements();
+  read_geometry();
+  if (door != nullptr && has_door()) place_door(*door);
+
+  std::vector<int> arm_bodies;
+  const int arm_base = physics_.require_id(mjOBJ_BODY, "base_link");
+  for (int b = 1; b < physics_.model()->nbody; ++b)
+    if (is_descendant(physics_.model(), b, arm_base)) arm_bodies.push_back(b);
+  robot_model_ = std::make_unique<RobotModel>(physics_.model(), arm_bodies);
+  const std::size_t nv = static_cast<std::size_t>(physics_.model()->nv);
+  bias_.assign(nv, 0.0);
+  model_torque_.assign(nv, 0.0);
+  acceleration_.assign(nv, 0.0);
+  previous_qvel_.assign(nv, 0.0);
+  randomize(options_.seed);
+  reset();
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void Simulation::bind_elements() {
+  const mjModel* m = physics_.model();
+  for (int i = 0; i < kBaseCoordinates; ++i) {
+    const int joint = physics_.require_id(mjOBJ_JOINT, kBaseJoints[i]);
+    base_qpos_[i] = m->jnt_qposadr[joint];
+    base_dof_[i] = m->jnt_dofadr[joint];
+    base_actuator_[i] = physics_.require_id(mjOBJ_ACTUATOR, kBaseJoints[i]);
+  }
+  for (int i = 0; i < kArmJoints; ++i) {
+    const int joint = physics_.require_id(mjOBJ_JOINT, kArmJointNames[i]);
+    arm_qpos_[i] = m->jnt_qposadr[joint];
+    arm_dof_[i] = m->jnt_dofadr[joint];
+    arm_actuator_[i] = physics_.require_id(mjOBJ_ACTUATOR, kArmJointNames[i]);
+    arm_effort_[i] = m->actuator_forcerange[2 * arm_actuator_[i] + 1];
+  }
+  tool_body_ = physics_.require_id(mjOBJ_BODY, "tool");
+  tool_site_ = physics_.require_id(mjOBJ_SITE, "tool");
+  sensor_site_ = physics_.require_id(mjOBJ_SITE, "ft_sensor");
+  force_sensor_adr_ = m->sensor_adr[physics_.require_id(mjOBJ_SENSOR, "ft_force")];
+  torque_sensor_adr_ = m->sensor_adr[physics_.require_id(mjOBJ_SENSOR, "ft_torque")];
+  chassis_geom_ = physics_.require_id(mjOBJ_GEOM, "chassis");
+  obstacle_geoms_.clear();
+  for (int g = 0; g < m->ngeom; ++g) {
+    const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+    if (name != nullptr && std::strncmp(name, "obstacle", 8) == 0) obstacle_geoms_.push_back(g);
+  }
+
+  const int hinge = physics_.id(mjOBJ_JOINT, "door_hinge");
+  if (hinge < 0) return;
+  door_hinge_dof_ = m->jnt_dofadr[hinge];
+  door_hinge_qpos_ = m->jnt_qposadr[hinge];
+  lever_qpos_ = m->jnt_qposadr[physics_.require_id(mjOBJ_JOINT, "lever_hinge")];
+  latch_eq_ = physics_.require_id(mjOBJ_EQUALITY, "latch");
+  grasp_eq_ = physics_.require_id(mjOBJ_EQUALITY, "grasp");
+  grasp_site_ = physics_.require_id(mjOBJ_SITE, "grasp");
+  lever_body_ = physics_.require_id(mjOBJ_BODY, "lever");
+  latch_release_ = numeric(physics_, "vamm_latch_release", 1)[0];
+  latch_engage_ = numeric(physics_, "vamm_latch_engage", 1)[0];
+  const std::vector<double> tolerance = numeric(physics_, "vamm_grasp_tolerance", 2);
+  grasp_tolerance_distance_ = tolerance[0];
+  grasp_tolerance_angle_ = tolerance[1];
+}
+
+void Simulation::read_geometry() {
+  geometry_.wheel_radius = numeric(physics_, "vamm_wheel_radius", 1)[0];
+  geometry_.half_length = numeric(physics_, "vamm_half_length", 1)[0];
+  geometry_.half_width = numeric(physics_, "vamm_half_width", 1)[0];
+  const std::vector<double> mount = numeric(physics_, "vamm_mount", 4);
+  geometry_.mount_position = Vector3(mount[0], mount[1], mount[2]);
+  geometry_.mount_yaw = mount[3];
+  geometry_.tool_length = numeric(physics_, "vamm_tool_length", 1)[0];
+}
+
+void Simulation::place_door(const DoorPlacement& placement) {
+  mjModel* m = physics_.model();
+  const int frame = physics_.require_id(mjOBJ_BODY, "door_frame");
+  m->body_pos[3 * frame] = placement.x;
+  m->body_pos[3 * frame + 1] = placement.y;
+  m->body_pos[3 * frame + 2] = 0.0;
+  m->body_quat[4 * frame] = std::cos(placement.yaw / 2);
+  m->body_quat[4 * frame + 1] = 0.0;
+  m->body_quat[4 * frame + 2] = 0.0;
+  m->body_quat[4 * frame + 3] = std::sin(placement.yaw / 2);
+}
+
+MecanumBase<double> Simulation::mecanum_base() const {
+  return MecanumBase<double>(geometry_.wheel_radius, geometry_.half_length, geometry_.half_width);
+}
+
+void Simulation::randomize(std::uint64_t seed) {
+  random_.seed(seed);
+  robot_model_->randomize(options_.model_errors, random_);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int i = 0; i < kArmJoints; ++i) torque_bias_(i) = options_.torque_noise.bias_max(i) * unit(random_);
+}
+
+void Simulation::reset() { reset(paper_q0()); }
+
+void Simulation::reset(const Coordinates& q) {
+  physics_.reset();
+  mjData* d = physics_.data();
+  for (int i = 0; i < kBaseCoordinates; ++i) d->qpos[base_qpos_[i]] = q(i);
+  for (int i = 0; i < kArmJoints; ++i) d->qpos[arm_qpos_[i]] = q(kBaseCoordinates + i);
+  clear_history();
+}
+
+void Simulation::reset_keyframe(const std::string& name) {
+  physics_.reset_keyframe(name);
+  clear_history();
+}
+
+void Simulation::clear_history() {
+  mjModel* m = physics_.model();
+  if (has_door()) {
+    m->eq_active[latch_eq_] = 1;
+    m->eq_data[mjNEQDATA * latch_eq_] = 0.0;
+    m->eq_active[grasp_eq_] = 0;
+  }
+  base_rate_targets_.setZero();
+  arm_velocity_targets_.setZero();
+  applied_wrench_.setZero();
+  operator_.reset();
+  estimator_.reset();
+  torque_history_.assign(static_cast<std::size_t>(options_.torque_noise.delay_cycles) + 1, ArmVector::Zero());
+  history_next_ = 0;
+  history_count_ = 0;
+  physics_.synchronize();
+  measurement_ = Measurement();
+  measurement_.time = time();
+  measurement_.q = q();
+  measurement_.qd = qd();
+  measurement_.jacobian = arm_jacobian();
+}
+
+void Simulation::set_base_rates(const Vector3& rates) { base_rate_targets_ = rates; }
+
+void Simulation::set_arm_velocities(const ArmVector& velocities) { arm_velocity_targets_ = velocities; }
+
+void Simulation::apply_tool_wrench(const Vector6& wrench) { applied_wrench_ = wrench; }
+
+void Simulation::attach_operator(const Operator& hand) {
+  operator_ = hand;
+  const Pose<double> tool = tool_pose();
+  operator_->grab(tool.position, tool.orientation);
+}
+
+void Simulation::detach_operator() { operator_.reset(); }
+
+void Simulation::step() {
+  for (int s = 0; s < substeps_; ++s) {
+    before_dynamics();
+    physics_.step_dynamics();
+    after_dynamics(s + 1 == substeps_);
+    physics_.step_kinematics();
+    update_latch();
+  }
+}
+
+// At the current state (kinematics fresh): environment forces, servo targets, the arm's feedforward.
+void Simulation::before_dynamics() {
+  mjModel* m = physics_.model();
+  mjData* d = physics_.data();
+  if (auto_grasp_ && has_door() && !grasped()) try_grasp();
+
+  Vector6 wrench = applied_wrench_;
+  if (operator_) {
+    const Pose<double> tool = tool_pose();
+    wrench += operator_->wrench(time(), tool.position, tool.orientation, tool_twist());
+  }
+  measurement_.applied_wrench = wrench;
+  Eigen::Map<Vector6>(d->xfrc_applied + 6 * tool_body_) = tool_wrench_to_xfrc(wrench);
+
+  for (int i = 0; i < kBaseCoordinates; ++i) d->ctrl[base_actuator_[i]] = base_rate_targets_(i);
+  robot_model_->set_state(d->qpos, d->qvel);
+  previous_qvel_.assign(d->qvel, d->qvel + m->nv);
+  robot_model_->bias(bias_.data());
+  for (int i = 0; i < kArmJoints; ++i) {
+    d->ctrl[arm_actuator_[i]] = arm_velocity_targets_(i);
+    // The drive's total torque (servo + feedforward) stays within the Gen3 effort limit.
+    const double feedforward =
+        options_.bias_feedforward
+            ? std::clamp(bias_[static_cast<std::size_t>(arm_dof_[i])], -arm_effort_[i], arm_effort_[i])
+            : 0.0;
+    d->qfrc_applied[arm_dof_[i]] = feedforward;
+    m->actuator_forcerange[2 * arm_actuator_[i]] = -arm_effort_[i] - feedforward;
+    m->actuator_forcerange[2 * arm_actuator_[i] + 1] = arm_effort_[i] - feedforward;
+  }
+  measurement_.time = time();
+  measurement_.q = q();
+  measurement_.qd = qd();
+}
+
+void Simulation::after_dynamics(bool last_of_period) {
+  if (last_of_period) measure();
+}
+
+// Right after the dynamics: qacc, forces, sensors and kinematics belong to the state saved in
+// before_dynamics; qvel is already the next one (for the finite-difference acceleration).
+void Simulation::measure() {
+  const mjModel* m = physics_.model();
+  const mjData* d = physics_.data();
+  const std::size_t nv = static_cast<std::size_t>(m->nv);
+  acceleration_.assign(d->qacc, d->qacc + nv);
+  if (options_.acceleration == AccelerationSource::FiniteDifference) {
+    const double h = physics_.timestep();
+    for (std::size_t i = 0; i < nv; ++i) acceleration_[i] = (d->qvel[i] - previous_qvel_[i]) / h;
+  }
+  robot_model_->inverse_dynamics(acceleration_.data(), model_torque_.data());
+
+  for (int i = 0; i < kArmJoints; ++i) {
+    const int dof = arm_dof_[i];
+    measurement_.tau_true(i) = d->qfrc_actuator[dof] + d->qfrc_applied[dof] + d->qfrc_passive[dof] -
+                               m->dof_armature[dof] * d->qacc[dof];
+    measurement_.tau_model(i) = model_torque_[static_cast<std::size_t>(dof)];
+  }
+
+  std::normal_distribution<double> gaussian(0.0, 1.0);
+  ArmVector read = measurement_.tau_true + torque_bias_;
+  for (int i = 0; i < kArmJoints; ++i) read(i) += options_.torque_noise.noise_std(i) * gaussian(random_);
+  torque_history_[history_next_] = read;
+  history_next_ = (history_next_ + 1) % torque_history_.size();
+  history_count_ = std::min(history_count_ + 1, torque_history_.size());
+  // The oldest sample still held is delay_cycles old once the buffer is full.
+  const std::size_t oldest = history_count_ < torque_history_.size() ? 0 : history_next_;
+  measurement_.tau_sensor = torque_history_[oldest];
+
+  measurement_.jacobian = arm_jacobian();
+  measurement_.sensor_wrench = converted_sensor_wrench();
+  measurement_.estimator_status = estimator_.update(measurement_.tau_sensor, measurement_.tau_model,
+                                                    measurement_.jacobian, control_period());
+  measurement_.estimated_wrench = estimator_.wrench();
+  measurement_.estimated_raw = estimator_.raw_wrench();
+}
+
+// MuJoCo's force/torque sensor gives the force and torque the parent (bracelet) exerts on the tool at
+// the sensor site, in the site frame. The tool is in equilibrium under that, its weight and f_ext, so
+// (statically, as a real sensor's gravity compensation assumes) f_ext = -F - m g and the torque about
+// the tool point follows from the lever arms of F and of the tool's weight.
+Vector6 Simulation::converted_sensor_wrench() const {
+  const mjModel* m = physics_.model();
+  const mjData* d = physics_.data();
+  const Eigen::Matrix3d r = matrix(d->site_xmat + 9 * sensor_site_);
+  const Vector3 force = r * Eigen::Map<const Vector3>(d->sensordata + force_sensor_adr_);
+  const Vector3 torque = r * Eigen::Map<const Vector3>(d->sensordata + torque_sensor_adr_);
+  const Vector3 weight = m->body_subtreemass[tool_body_] * Eigen::Map<const Vector3>(m->opt.gravity);
+  const Vector3 tool_point = Eigen::Map<const Vector3>(d->site_xpos + 3 * tool_site_);
+  const Vector3 sensor_point = Eigen::Map<const Vector3>(d->site_xpos + 3 * sensor_site_);
+  const Vector3 centre_of_mass = Eigen::Map<const Vector3>(d->subtree_com + 3 * tool_body_);
+  Vector6 wrench;
+  wrench.head<3>() = -force - weight;
+  wrench.tail<3>() =
+      -torque - (sensor_point - tool_point).cross(force) - (centre_of_mass - tool_point).cross(weight);
+  return wrench;
+}
+
+// xfrc_applied acts at the body's centre of mass: move the torque there.
+Vector6 Simulation::tool_wrench_to_xfrc(const Vector6& wrench) const {
+  const mjData* d = physics_.data();
+  const Vector3 tool_point = Eigen::Map<const Vector3>(d->site_xpos + 3 * tool_site_);
+  const Vector3 centre_of_mass = Eigen::Map<const Vector3>(d->xipos + 3 * tool_body_);
+  Vector6 xfrc;
+  xfrc.head<3>() = wrench.head<3>();
+  xfrc.tail<3>() = wrench.tail<3>() + (tool_point - centre_of_mass).cross(wrench.head<3>());
+  return xfrc;
+}
+
+void Simulation::update_latch() {
+  if (!has_door()) return;
+  mjModel* m = physics_.model();
+  const mjData* d = physics_.data();
+  const double lever = d->qpos[lever_qpos_];
+  const double door = d->qpos[door_hinge_qpos_];
+  if (m->eq_active[latch_eq_] && lever > latch_release_) {
+    m->eq_active[latch_eq_] = 0;
+  } else if (!m->eq_active[latch_eq_] && std::abs(door) < latch_engage_ && lever < latch_release_) {
+    // The bolt snaps in where the door is, so re-latching makes no jump.
+    m->eq_data[mjNEQDATA * latch_eq_] = door;
+    m->eq_active[latch_eq_] = 1;
+  }
+}
+
+double Simulation::time() const { return physics_.time(); }
+
+Vector3 Simulation::base_pose() const {
+  const mjData* d = physics_.data();
+  return Vector3(d->qpos[base_qpos_[0]], d->qpos[base_qpos_[1]], d->qpos[base_qpos_[2]]);
+}
+
+Vector3 Simulation::base_rates() const {
+  const mjData* d = physics_.data();
+  return Vector3(d->qvel[base_dof_[0]], d->qvel[base_dof_[1]], d->qvel[base_dof_[2]]);
+}
+
+ArmVector Simulation::arm_positions() const {
+  ArmVector q;
+  for (int i = 0; i < kArmJoints; ++i) q(i) = physics_.data()->qpos[arm_qpos_[i]];
+  return q;
+}
+
+ArmVector Simulation::arm_velocities() const {
+  ArmVector qd;
+  for (int i = 0; i < kArmJoints; ++i) qd(i) = physics_.data()->qvel[arm_dof_[i]];
+  return qd;
+}
+
+ArmVector Simulation::arm_torques() const {
+  ArmVector tau;
+  for (int i = 0; i < kArmJoints; ++i)
+    tau(i) = physics_.data()->qfrc_actuator[arm_dof_[i]] + physics_.data()->qfrc_applied[arm_dof_[i]];
+  return tau;
+}
+
+Coordinates Simulation::q() const {
+  Coordinates result;
+  result << base_pose(), arm_positions();
+  return result;
+}
+
+Coordinates Simulation::qd() const {
+  Coordinates result;
+  result << base_rates(), arm_velocities();
+  return result;
+}
+
+Pose<double> Simulation::tool_pose() const {
+  const mjData* d = physics_.data();
+  Pose<double> pose;
+  pose.position = Eigen::Map<const Vector3>(d->site_xpos + 3 * tool_site_);
+  pose.orientation = quaternion_of(d->site_xmat + 9 * tool_site_);
+  return pose;
+}
+
+Vector6 Simulation::tool_twist() const {
+  double velocity[6];
+  mj_objectVelocity(physics_.model(), physics_.data(), mjOBJ_SITE, tool_site_, velocity, 0);
+  Vector6 twist;
+  twist << velocity[3], velocity[4], velocity[5], velocity[0], velocity[1], velocity[2];
+  return twist;
+}
+
+ArmJacobian Simulation::arm_jacobian() const {
+  const mjModel* m = physics_.model();
+  std::vector<double> jacobian(static_cast<std::size_t>(6 * m->nv));
+  mj_jacSite(m, physics_.data(), jacobian.data(), jacobian.data() + 3 * m->nv, tool_site_);
+  ArmJacobian result;
+  for (int row = 0; row < 6; ++row)
+    for (int i = 0; i < kArmJoints; ++i)
+      result(row, i) = jacobian[static_cast<std::size_t>(row * m->nv + arm_dof_[i])];
+  return result;
+}
+
+double Simulation::door_angle() const { return has_door() ? physics_.data()->qpos[door_hinge_qpos_] : 0.0; }
+
+double Simulation::lever_angle() const { return has_door() ? physics_.data()->qpos[lever_qpos_] : 0.0; }
+
+bool Simulation::latched() const { return has_door() && physics_.model()->eq_active[latch_eq_] != 0; }
+
+bool Simulation::grasped() const { return has_door() && physics_.model()->eq_active[grasp_eq_] != 0; }
+
+double Simulation::grasp_distance() const {
+  if (!has_door()) return std::numeric_limits<double>::infinity();
+  const mjData* d = physics_.data();
+  return (Eigen::Map<const Vector3>(d->site_xpos + 3 * tool_site_) -
+          Eigen::Map<const Vector3>(d->site_xpos + 3 * grasp_site_))
+      .norm();
+}
+
+double Simulation::grasp_angle() const {
+  if (!has_door()) return std::numeric_limits<double>::infinity();
+  const mjData* d = physics_.data();
+  return quaternion_of(d->site_xmat + 9 * grasp_site_)
+      .angularDistance(quaternion_of(d->site_xmat + 9 * tool_site_));
+}
+
+bool Simulation::try_grasp() {
+  if (!has_door()) return false;
+  if (grasped()) return true;
+  if (grasp_distance() > grasp_tolerance_distance_ || grasp_angle() > grasp_tolerance_angle_) return false;
+  // Hold the relative pose found now (lever in the tool body's frame, MuJoCo's weld relpose), with the
+  // anchor at the lever's origin: the constraint starts satisfied, so no force jumps in.
+  mjModel* m = physics_.model();
+  const mjData* d = physics_.data();
+  const Eigen::Matrix3d tool_rotation = matrix(d->xmat + 9 * tool_body_);
+  const Vector3 relative_position =
+      tool_rotation.transpose() * (Eigen::Map<const Vector3>(d->xpos + 3 * lever_body_) -
+                                   Eigen::Map<const Vector3>(d->xpos + 3 * tool_body_));
+  const Eigen::Quaterniond relative_orientation =
+      quaternion_of(d->xmat + 9 * tool_body_).conjugate() * quaternion_of(d->xmat + 9 * lever_body_);
+  double* data = m->eq_data + mjNEQDATA * grasp_eq_;
+  data[0] = data[1] = data[2] = 0.0;
+  data[3] = relative_position.x();
+  data[4] = relative_position.y();
+  data[5] = relative_position.z();
+  data[6] = relative_orientation.w();
+  data[7] = relative_orientation.x();
+  data[8] = relative_orientation.y();
+  data[9] = relative_orientation.z();
+  m->eq_active[grasp_eq_] = 1;
+  physics_.synchronize();
+  return true;
+}
+
+void Simulation::release_grasp() {
+  if (!grasped()) return;
+  physics_.model()->eq_active[grasp_eq_] = 0;
+  physics_.synchronize();
+}
+
+double Simulation::base_obstacle_clearance() const {
+  const mjModel* m = physics_.model();
+  const mjData* d = physics_.data();
+  const Footprint chassis = footprint(m, d, chassis_geom_);
+  double clearance = std::numeric_limits<double>::infinity();
+  for (int geom : obstacle_geoms_)
+    clearance = std::min(clearance, footprint_distance(chassis, footprint(m, d, geom)));
+  return clearance;
+}
+
+}  // namespace vamm::sim
