@@ -11,10 +11,12 @@
     uniform 0.72 x 0.60 x 0.22 m box.
   The base is planar: slide x, slide y (world axes) and hinge yaw, driven by force-limited velocity
   servos. The harness maps wheel speeds through G(q_b) (q_b' = G v_b) onto these servos, so the base
-  lags and saturates physically; its pose is never written directly. Servo numbers:
-    kv 1500 N s/m on x and y: bandwidth kv / m = 1500 / 59 kg = 25 rad/s (4 Hz) with the arm aboard;
+  lags and saturates physically; its pose is never written directly. Servo numbers (the wheel-speed
+  loops of a mecanum base close at the motors, so the platform follows within a few hundredths of a
+  second unless a force limit is reached):
+    kv 4000 N s/m on x and y: bandwidth kv / m = 4000 / 59 kg = 68 rad/s (11 Hz) with the arm aboard;
     force limit 300 N: traction of four wheels at friction 0.5 under 59 kg (0.5 * 59 * 9.81 = 289 N);
-    kv 90 N m s/rad on yaw: bandwidth about 4 Hz for a yaw inertia of about 3.5 kg m^2;
+    kv 300 N m s/rad on yaw: bandwidth 63 rad/s (10 Hz) for the yaw inertia of 4.77 kg m^2 at q0;
     torque limit 100 N m: 300 N acting at about 0.35 m from the centre.
   The wheels are drawn only (no collision); the chassis collides with obstacles.
 
@@ -23,8 +25,9 @@
     ranges +-2.41 (2), +-2.66 (4), +-2.23 (6) rad; velocity limits 1.3963 rad/s (1-4), 1.2218 rad/s (5-7)
     are the servo ctrlrange; effort limits 39 N m (1-4) and 9 N m (5-7) are the servo forcerange.
     Armature (rotor inertia reflected through about 100:1 harmonic gearing): 0.1 kg m^2 on joints 1-4,
-    0.05 kg m^2 on joints 5-7. Velocity servos kv 40 N m s/rad (1-4) and 10 N m s/rad (5-7): the
-    closed-loop velocity bandwidth is then about 15-30 Hz, under the arm's 1 kHz low-level loop.
+    0.05 kg m^2 on joints 5-7. Velocity servos kv 100 N m s/rad (1-4) and 20 N m s/rad (5-7): with the
+    joint inertias at q0 (rotor included: 0.46, 1.77, 0.46, 0.55, 0.071, 0.10, 0.051 kg m^2) the
+    velocity bandwidth kv / I is 56 rad/s (joint 2, 9 Hz) to 400 rad/s, under the 1 kHz low-level loop.
     MuJoCo 2.2.2 has no gravcomp; the harness adds the arm's own model-based bias torque (gravity and
     Coriolis from its copy of the model, with that copy's errors) as a feedforward, as the Gen3's
     low-level controller does, and clamps the total to the effort limit.
@@ -64,12 +67,12 @@
       </default>
       <default class="gen3_large">
         <joint axis="0 0 1" armature="0.1" damping="0"/>
-        <velocity kv="40" ctrlrange="-1.3963 1.3963" forcerange="-39 39"/>
+        <velocity kv="100" ctrlrange="-1.3963 1.3963" forcerange="-39 39"/>
         <geom type="capsule" size="0.045" rgba="0.75 0.75 0.78 1"/>
       </default>
       <default class="gen3_small">
         <joint axis="0 0 1" armature="0.05" damping="0"/>
-        <velocity kv="10" ctrlrange="-1.2218 1.2218" forcerange="-9 9"/>
+        <velocity kv="20" ctrlrange="-1.2218 1.2218" forcerange="-9 9"/>
         <geom type="capsule" size="0.035" rgba="0.75 0.75 0.78 1"/>
       </default>
     </default>
@@ -149,9 +152,9 @@
   </worldbody>
 
   <actuator>
-    <velocity name="base_x" joint="base_x" kv="1500" forcerange="-300 300"/>
-    <velocity name="base_y" joint="base_y" kv="1500" forcerange="-300 300"/>
-    <velocity name="base_yaw" joint="base_yaw" kv="90" forcerange="-100 100"/>
+    <velocity name="base_x" joint="base_x" kv="4000" forcerange="-300 300"/>
+    <velocity name="base_y" joint="base_y" kv="4000" forcerange="-300 300"/>
+    <velocity name="base_yaw" joint="base_yaw" kv="300" forcerange="-100 100"/>
     <velocity name="joint_1" joint="joint_1" class="gen3_large"/>
     <velocity name="joint_2" joint="joint_2" class="gen3_large"/>
     <velocity name="joint_3" joint="joint_3" class="gen3_large"/>

@@ -90,6 +90,25 @@ bool is_descendant(const mjModel* m, int body, int ancestor) {
 
 }  // namespace
 
+// A velocity actuator of the model: kv, its effort limit (forcerange) and its velocity range (ctrlrange).
+Simulation::Servo Simulation::servo_of(const Physics& physics, const char* name, int dof) {
+  const mjModel* m = physics.model();
+  Servo servo;
+  servo.actuator = physics.require_id(mjOBJ_ACTUATOR, name);
+  servo.dof = dof;
+  servo.kv = m->actuator_gainprm[mjNGAIN * servo.actuator];
+  const bool velocity_servo = m->actuator_biastype[servo.actuator] == mjBIAS_AFFINE &&
+                              m->actuator_biasprm[mjNBIAS * servo.actuator + 2] == -servo.kv;
+  if (!velocity_servo || !m->actuator_forcelimited[servo.actuator])
+    throw SimulationError("'" + physics.source() + "': actuator '" + name +
+                          "' must be a force-limited <velocity> servo");
+  servo.effort = m->actuator_forcerange[2 * servo.actuator + 1];
+  servo.ctrl_limited = m->actuator_ctrllimited[servo.actuator] != 0;
+  servo.ctrl_low = m->actuator_ctrlrange[2 * servo.actuator];
+  servo.ctrl_high = m->actuator_ctrlrange[2 * servo.actuator + 1];
+  return servo;
+}
+
 SimulationOptions SimulationOptions::ideal() {
   SimulationOptions options;
   options.model_errors = ModelErrors{0.0, 0.0};
@@ -163,15 +182,17 @@ void Simulation::bind_elements() {
     const int joint = physics_.require_id(mjOBJ_JOINT, kBaseJoints[i]);
     base_qpos_[i] = m->jnt_qposadr[joint];
     base_dof_[i] = m->jnt_dofadr[joint];
-    base_actuator_[i] = physics_.require_id(mjOBJ_ACTUATOR, kBaseJoints[i]);
+    servos_[static_cast<std::size_t>(i)] = servo_of(physics_, kBaseJoints[i], base_dof_[i]);
   }
   for (int i = 0; i < kArmJoints; ++i) {
     const int joint = physics_.require_id(mjOBJ_JOINT, kArmJointNames[i]);
     arm_qpos_[i] = m->jnt_qposadr[joint];
     arm_dof_[i] = m->jnt_dofadr[joint];
-    arm_actuator_[i] = physics_.require_id(mjOBJ_ACTUATOR, kArmJointNames[i]);
-    arm_effort_[i] = m->actuator_forcerange[2 * arm_actuator_[i] + 1];
+    servos_[static_cast<std::size_t>(kBaseCoordinates + i)] =
+        servo_of(physics_, kArmJointNames[i], arm_dof_[i]);
   }
+  // drive() enforces the effort limits on the total torque (servo + feedforward) itself.
+  for (const Servo& servo : servos_) physics_.model()->actuator_forcelimited[servo.actuator] = 0;
   tool_body_ = physics_.require_id(mjOBJ_BODY, "tool");
   tool_site_ = physics_.require_id(mjOBJ_SITE, "tool");
   sensor_site_ = physics_.require_id(mjOBJ_SITE, "ft_sensor");
@@ -309,24 +330,37 @@ void Simulation::before_dynamics() {
   measurement_.applied_wrench = wrench;
   Eigen::Map<Vector6>(d->xfrc_applied + 6 * tool_body_) = tool_wrench_to_xfrc(wrench);
 
-  for (int i = 0; i < kBaseCoordinates; ++i) d->ctrl[base_actuator_[i]] = base_rate_targets_(i);
   robot_model_->set_state(d->qpos, d->qvel);
   previous_qvel_.assign(d->qvel, d->qvel + m->nv);
   robot_model_->bias(bias_.data());
+  for (int i = 0; i < kBaseCoordinates; ++i)
+    drive(servos_[static_cast<std::size_t>(i)], base_rate_targets_(i), 0.0);
   for (int i = 0; i < kArmJoints; ++i) {
-    d->ctrl[arm_actuator_[i]] = arm_velocity_targets_(i);
-    // The drive's total torque (servo + feedforward) stays within the Gen3 effort limit.
-    const double feedforward =
-        options_.bias_feedforward
-            ? std::clamp(bias_[static_cast<std::size_t>(arm_dof_[i])], -arm_effort_[i], arm_effort_[i])
-            : 0.0;
-    d->qfrc_applied[arm_dof_[i]] = feedforward;
-    m->actuator_forcerange[2 * arm_actuator_[i]] = -arm_effort_[i] - feedforward;
-    m->actuator_forcerange[2 * arm_actuator_[i] + 1] = arm_effort_[i] - feedforward;
+    const Servo& servo = servos_[static_cast<std::size_t>(kBaseCoordinates + i)];
+    const double bias = bias_[static_cast<std::size_t>(servo.dof)];
+    drive(servo, arm_velocity_targets_(i),
+          options_.bias_feedforward ? std::clamp(bias, -servo.effort, servo.effort) : 0.0);
   }
   measurement_.time = time();
   measurement_.q = q();
   measurement_.qd = qd();
+}
+
+// A velocity servo with a feedforward, its total torque limited to the effort limit. Unsaturated,
+// MuJoCo's velocity actuator applies kv (target - q') so that the implicit integrator treats kv
+// implicitly (stiff servos on light links stay stable). Saturated, the actuator is switched off and the
+// limit torque applied directly: MuJoCo 2.2.2's implicit integrator would otherwise keep the -kv
+// velocity derivative of a clamped actuator and make the robot accelerate as if heavier by h kv.
+void Simulation::drive(const Servo& servo, double target, double feedforward) {
+  mjModel* m = physics_.model();
+  mjData* d = physics_.data();
+  const double command = servo.ctrl_limited ? std::clamp(target, servo.ctrl_low, servo.ctrl_high) : target;
+  const double demand = feedforward + servo.kv * (command - d->qvel[servo.dof]);
+  const bool saturated = std::abs(demand) > servo.effort;
+  d->ctrl[servo.actuator] = command;
+  m->actuator_gainprm[mjNGAIN * servo.actuator] = saturated ? 0.0 : servo.kv;
+  m->actuator_biasprm[mjNBIAS * servo.actuator + 2] = saturated ? 0.0 : -servo.kv;
+  d->qfrc_applied[servo.dof] = saturated ? std::clamp(demand, -servo.effort, servo.effort) : feedforward;
 }
 
 void Simulation::after_dynamics(bool last_of_period) {
@@ -440,6 +474,13 @@ ArmVector Simulation::arm_velocities() const {
   ArmVector qd;
   for (int i = 0; i < kArmJoints; ++i) qd(i) = physics_.data()->qvel[arm_dof_[i]];
   return qd;
+}
+
+Vector3 Simulation::base_forces() const {
+  Vector3 force;
+  for (int i = 0; i < kBaseCoordinates; ++i)
+    force(i) = physics_.data()->qfrc_actuator[base_dof_[i]] + physics_.data()->qfrc_applied[base_dof_[i]];
+  return force;
 }
 
 ArmVector Simulation::arm_torques() const {

@@ -10,6 +10,7 @@
 // Generalized coordinates follow DESIGN.md: q = [x, y, theta, q_1 .. q_7].
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -152,6 +153,7 @@ class Simulation {
   ArmVector arm_positions() const;
   ArmVector arm_velocities() const;
   ArmVector arm_torques() const;  // total torque of each arm drive in the last step (servo + feedforward)
+  Vector3 base_forces() const;    // force (x, y) and torque (yaw) of the base servos in the last step
   Coordinates q() const;
   Coordinates qd() const;
   Pose<double> tool_pose() const;
@@ -192,6 +194,17 @@ class Simulation {
 
  private:
   class RobotModel;
+  struct Servo {
+    int actuator = -1;
+    int dof = -1;
+    double kv = 0.0;
+    double effort = 0.0;
+    bool ctrl_limited = false;
+    double ctrl_low = 0.0;
+    double ctrl_high = 0.0;
+  };
+  static Servo servo_of(const Physics& physics, const char* name, int dof);
+  void drive(const Servo& servo, double target, double feedforward);
 
   Simulation(Physics physics, const SimulationOptions& options, const DoorPlacement* door);
   void bind_elements();
@@ -230,11 +243,9 @@ class Simulation {
 
   int base_qpos_[kBaseCoordinates] = {};
   int base_dof_[kBaseCoordinates] = {};
-  int base_actuator_[kBaseCoordinates] = {};
   int arm_qpos_[kArmJoints] = {};
   int arm_dof_[kArmJoints] = {};
-  int arm_actuator_[kArmJoints] = {};
-  double arm_effort_[kArmJoints] = {};
+  std::array<Servo, kCoordinates> servos_{};
   int tool_body_ = -1;
   int tool_site_ = -1;
   int sensor_site_ = -1;
