@@ -1,5 +1,5 @@
-// Orientation error (eq. 8) and the arm's forward kinematics with its geometric Jacobian, against
-// KDL's ChainJntToJacSolver on the chain built from the same URDF.
+// Orientation error (eq. 8), the arm's forward kinematics with its geometric Jacobian against KDL's
+// ChainJntToJacSolver on the chain built from the same URDF, and the mobile manipulator's kinematics.
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/jacobian.hpp>
 #include <string>
@@ -42,6 +42,21 @@ void BM_ChainJacobian_gen3(benchmark::State& state) {
   if (!vamm::ok(chain.update(q))) state.SkipWithError("Chain::update failed");
 }
 
+// The kinematics part of the controller cycle: the arm, the base and J = [J_qb G, J_m] (eq. 1).
+void BM_WmmKinematics_wmm(benchmark::State& state) {
+  vamm::bench::Wmm wmm = vamm::bench::make_wmm();
+  Eigen::Matrix<double, vamm::bench::kWmmCoordinates, 1> q = vamm::bench::wmm_test_configuration();
+  vamm::Status status = vamm::Status::Ok;
+  const AllocationProbe probe;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(q);
+    status = wmm.update(q);
+    benchmark::DoNotOptimize(wmm.ee_jacobian().data());
+  }
+  probe.report(state, Role::Ours);
+  if (!vamm::ok(status)) state.SkipWithError(vamm::to_string(status));
+}
+
 void BM_KdlJacobian_gen3(benchmark::State& state) {
   KDL::Chain chain;
   if (!vamm::bench::load_kdl_chain(state, chain, vamm::bench::kdl_gen3_chain, vamm::kGen3ToolLength<double>))
@@ -80,4 +95,5 @@ const bool registered = vamm::bench::add_cross_check("gen3 Jacobian: vamm vs KDL
 
 BENCHMARK(BM_QuatError);
 BENCHMARK(BM_ChainJacobian_gen3)->Name("BM_ChainJacobian/gen3");
+BENCHMARK(BM_WmmKinematics_wmm)->Name("BM_WmmKinematics/wmm");
 BENCHMARK(BM_KdlJacobian_gen3)->Name("BM_KdlJacobian/gen3");
