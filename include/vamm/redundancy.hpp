@@ -124,25 +124,34 @@ class TaskStack {
   }
 
   // Scales the levels' contributions so that |v_i| <= limits_i (+inf: unlimited). The lowest level
-  // yields first: level k is scaled below 1 only once every level below it is already at 0, and the top
-  // level, if it must yield too, is scaled as a whole, so the direction of every task that keeps a
-  // nonzero scale is kept (lower levels act in the null space of higher ones). Returns true if scaled.
+  // yields first: level k is scaled below 1 only once every level below it is at 0, and the top level,
+  // if it must yield too, is scaled as a whole, so the direction of every task that keeps a nonzero
+  // scale is kept (lower levels act in the null space of higher ones). Returns true if it scaled.
   template <typename DerivedL>
   bool limit_velocity(const Eigen::MatrixBase<DerivedL>& limits) noexcept {
-    bool limited = false;
-    for (int k = levels_ - 1; k >= 0 && !within(velocity_, limits); --k) {
-      const Velocity above = velocity_ - contributions_.col(k);  // levels k+1.. are already at 0
-      const Scalar scale =
-          within(above, limits) ? largest_feasible_scale(above, contributions_.col(k), limits) : Scalar(0);
-      velocity_ = above + scale * contributions_.col(k);
+    if (within(velocity_, limits)) return false;
+    for (int k = levels_ - 1; k >= 0; --k) {
+      const Velocity above = sum_of_levels_above(k);
+      const bool last = k == 0 || within(above, limits);
+      const Scalar scale = last ? largest_feasible_scale(above, contributions_.col(k), limits) : Scalar(0);
       reports_[k].scale = scale;
-      limited = true;
+      if (last) {
+        // The clamp only removes the rounding of the scale at the limit that it reaches.
+        velocity_ = (above + scale * contributions_.col(k)).cwiseMax(-limits).cwiseMin(limits);
+        return true;
+      }
     }
-    return limited;
+    return true;
   }
 
  private:
   using Contributions = Eigen::Matrix<Scalar, Inputs_, MaxLevels_>;
+
+  Velocity sum_of_levels_above(int level) const noexcept {
+    Velocity sum = Velocity::Zero(inputs());
+    for (int k = 0; k < level; ++k) sum += contributions_.col(k);
+    return sum;
+  }
 
   template <typename DerivedV, typename DerivedL>
   static bool within(const Eigen::MatrixBase<DerivedV>& v,
@@ -172,17 +181,32 @@ class TaskStack {
   int levels_ = 0;
 };
 
+// Default damping of the EE level (J of eq. 1, rows [v; w]). Away from arm singularities the Gen3 WMM's
+// smallest singular value is 0.05-0.1; at the arm's elbow stretch only the base still moves the EE
+// radially and it falls to about 0.27 r (r the wheel radius, in wheel rad/s units: 0.021 on a 0.076 m
+// wheel, 0.013 on a 0.0475 m one). The threshold 0.01 stays below that, so the EE task is not damped
+// while the base can still carry it; lambda_max = 0.05 bounds |v| by |x'_e| / (2 lambda) = 10 |x'_e|.
+template <typename Scalar_>
+constexpr AdaptiveDamping<Scalar_> default_ee_damping() noexcept {
+  return {Scalar_(0.01), Scalar_(0.05)};
+}
+
+// Default damping of the base level (J_b N, eq. 5). J_b = [G_b, 0] scales with the wheel radius (|row| =
+// r/2 on a mecanum base, 0.02-0.04 for common wheels) and J_b N loses rank when the arm can no longer
+// compensate the base motion (Table 1's scenario 2). In the Sec. 4.2 rerun without velocity limits,
+// (0.01, 0.02) kept the EE within 0.02 mm and the joint speeds below 10 rad/s, where lambda_max = 0.01
+// let them reach 260 rad/s: the velocity limits then do the rest.
+template <typename Scalar_>
+constexpr AdaptiveDamping<Scalar_> default_base_damping() noexcept {
+  return {Scalar_(0.01), Scalar_(0.02)};
+}
+
 // Configuration of the two-level resolution of eq. 6: EE task first, base task second.
 template <typename Scalar_, int Inputs_>
 struct PrioritizedResolutionConfig {
   using Scalar = Scalar_;
-  // EE level (J of eq. 1, rows [v; w]): its singular values mix metres per radian (position rows) and
-  // radians per radian (orientation rows); 0.02 sits well below those of a Gen3 WMM away from a
-  // singularity, and lambda_max = 0.05 bounds the joint speed per unit task speed by 1/(2 lambda) = 10.
-  AdaptiveDamping<Scalar> ee_damping{Scalar(0.02), Scalar(0.05)};
-  // Base level (J_b N, eq. 5): J_b = [G_b, 0] scales with the wheel radius (|row| = r/2 on a mecanum base,
-  // about 0.02-0.04 m for common wheels), so its threshold is smaller.
-  AdaptiveDamping<Scalar> base_damping{Scalar(0.005), Scalar(0.01)};
+  AdaptiveDamping<Scalar> ee_damping = default_ee_damping<Scalar>();
+  AdaptiveDamping<Scalar> base_damping = default_base_damping<Scalar>();
   // |v_i| limit of every input (wheel rad/s, then arm joint rad/s); +inf means unlimited.
   Eigen::Matrix<Scalar, Inputs_, 1> velocity_limits;
 
