@@ -17,6 +17,7 @@
 // The rotational spring is nonlinear; it is evaluated at the step's midpoint orientation by a fixed
 // number of corrections, each linearly implicit in K_O (exact for small angles).
 #include <cmath>
+#include <limits>
 
 #include "vamm/admittance_state.hpp"
 #include "vamm/error.hpp"
@@ -76,6 +77,8 @@ class Admittance {
       return checked;
     }
     const Wrench<Scalar> drive = f_ext - desired_wrench_;
+    const GainLaw law_before = law_;
+    const AdmittanceError<Scalar> error_before = error_;
     const AdmittanceGains<Scalar> before = law_.gains();
     law_.adapt(drive, error_, dt);
     const AdmittanceGains<Scalar>& gains = law_.gains();
@@ -87,6 +90,16 @@ class Admittance {
         dt * (detail::weighted_square(mean_velocity.template head<3>(), gains.translational.damping) +
               detail::weighted_square(mean_velocity.template tail<3>(), gains.rotational.damping));
     energies.port_energy = dt * mean_velocity.dot(drive);
+    // A finite but enormous input (a torque of 1e300 N m) overflows the state: refuse the step and
+    // restore what adapt() and advance() changed, so that no non-finite pose or twist is ever commanded.
+    if (!error_.position.allFinite() || !error_.twist.allFinite() ||
+        !error_.orientation.coeffs().allFinite() || !std::isfinite(energies.dissipated_energy) ||
+        !std::isfinite(energies.port_energy)) {
+      law_ = law_before;
+      error_ = error_before;
+      twist_.setZero();
+      return Status::NumericalFailure;
+    }
     law_.absorb_dissipation(energies.dissipated_energy);
     energies.storage = storage(gains, error_);
     const Eigen::Matrix<Scalar, 2, 1> b_min(law_.minimum_damping(0), law_.minimum_damping(1));
@@ -112,7 +125,11 @@ class Admittance {
     if (!(dt > Scalar(0)) || !std::isfinite(dt)) return Status::InvalidTimeStep;
     if (!reference.is_finite() || !reference_twist.allFinite() || !f_ext.allFinite())
       return Status::NonFiniteInput;
-    if (!(reference.orientation.squaredNorm() > Scalar(0))) return Status::NonFiniteInput;
+    // The reference quaternion is normalized below: a squared norm that overflows (a component of
+    // 1e300) or underflows to a subnormal would turn it into zeros or rounding noise.
+    const Scalar norm2 = reference.orientation.squaredNorm();
+    if (!(norm2 >= std::numeric_limits<Scalar>::min()) || !std::isfinite(norm2))
+      return Status::NonFiniteInput;
     return Status::Ok;
   }
 
