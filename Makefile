@@ -12,10 +12,11 @@ WERROR := $(if $(CI),ON,OFF)
 
 APT_PACKAGES := build-essential cmake ninja-build libeigen3-dev catch2 liburdfdom-dev libmujoco-dev \
                 pybind11-dev liborocos-kdl-dev libkdl-parser-dev libbenchmark-dev libqhull-dev libgl-dev libopengl-dev \
-                g++-aarch64-linux-gnu qemu-user gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
+                g++-aarch64-linux-gnu qemu-user gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib \
+                clang libclang-rt-14-dev
 SUDO := $(if $(filter 0,$(shell id -u)),,sudo)
 
-.PHONY: all deps build test test-cpp test-asan test-aarch64 test-python test-consumer test-wheel demo format clean
+.PHONY: all deps build test test-cpp test-asan test-aarch64 test-python test-consumer test-wheel test-fuzz demo format clean
 
 all: build
 
@@ -63,7 +64,7 @@ test-wheel: deps
 
 test:
 	@start=$$(date +%s)
-	$(MAKE) --no-print-directory test-cpp test-python test-consumer test-asan test-aarch64 test-wheel
+	$(MAKE) --no-print-directory test-cpp test-python test-consumer test-asan test-aarch64 test-wheel test-fuzz
 	echo "make test: all passed in $$(( $$(date +%s) - start )) s"
 
 demo: build
@@ -95,3 +96,27 @@ bench: build
 	$(BUILD)/benchmarks/vamm_benchmarks $(BENCH_ARGS) --benchmark_out=$(BENCH_RESULTS)/vamm_benchmarks.json --benchmark_out_format=json
 	$(BUILD)/benchmarks/vamm_benchmarks_native $(BENCH_ARGS) --benchmark_out=$(BENCH_RESULTS)/vamm_benchmarks_native.json --benchmark_out_format=json
 	$(PYTHON) benchmarks/performance_table.py $(BENCH_RESULTS)
+
+# libFuzzer targets (tests/fuzz) under ASan + UBSan: replay the committed seed corpus, then fuzz each
+# target for FUZZ_SECONDS. New inputs go to a scratch directory; the corpus in the repository is only read.
+FUZZ_BUILD ?= build/fuzz
+FUZZ_SECONDS ?= 30
+FUZZ_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+            LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp
+test-fuzz: deps
+	cmake -S tests/fuzz -B $(FUZZ_BUILD) -G Ninja -DCMAKE_CXX_COMPILER=clang++
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+	$(FUZZ_ENV) ctest --test-dir $(FUZZ_BUILD) --output-on-failure
+	for fuzzer in $(FUZZ_BUILD)/fuzz_*; do
+	  [ -x "$$fuzzer" ] || continue
+	  name=$$(basename $$fuzzer); name=$${name#fuzz_}
+	  scratch=$(FUZZ_BUILD)/scratch/$$name; mkdir -p $$scratch $(FUZZ_BUILD)/artifacts
+	  dict=$$([ -f tests/fuzz/$$name.dict ] && echo -dict=tests/fuzz/$$name.dict || true)
+	  echo "fuzzing $$name for $(FUZZ_SECONDS) s"
+	  log=$(FUZZ_BUILD)/fuzz_$$name.log
+	  if ! $(FUZZ_ENV) $$fuzzer -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+	      -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$name- $$dict $$scratch tests/fuzz/corpus/$$name > $$log 2>&1; then
+	    tail -n 60 $$log; echo "fuzz_$$name failed: the input is in $(FUZZ_BUILD)/artifacts"; exit 1
+	  fi
+	  grep -E "^Done|stat::number_of_executed_units|stat::peak_rss_mb" $$log
+	done

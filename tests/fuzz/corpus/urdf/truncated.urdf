@@ -1,0 +1,1 @@
+<robot name="x"><link name="base_link"/><joint name="j" type="revolute"><parent link="base_link"/>
