@@ -50,14 +50,17 @@ struct ModelErrors {
 // Joint torques as the robot reads them: the true output-side torque plus a bias per joint (drawn
 // once per trial, uniformly in [-bias_max, bias_max]) plus white Gaussian noise of noise_std, delivered
 // delay_cycles control cycles late. Defaults: strain-gauge joint torque sensors of a 39 N m actuator
-// resolve about 0.1 N m and drift by a few tenths of a N m between zero calibrations (0.05 and 0.1 N m
-// for the 9 N m wrist actuators); the Gen3's 1 kHz low-level loop returns the feedback of the previous
-// cycle (one cycle). Together with the model errors these give wrench errors of the order of the
-// paper's Table 3 (a few newtons at most, about 1-2 N RMS); tests/integration/test_sim_estimation.cpp
-// measures them.
+// resolve about 0.1 N m per 1 kHz sample (0.02 N m for the 9 N m wrist actuators); the offsets are
+// tared at the start of a trial, leaving the drift and the configuration-dependent part, 0.2 N m
+// (0.02 N m at the wrist); the Gen3's 1 kHz low-level loop returns the feedback of the previous cycle
+// (one cycle). With the model errors these give, at the paper's q0 under a push that comes and goes,
+// force errors of 0.3-1.0 N RMS and 1-3 N at most (Table 3: 0.9-1.8 N RMS, 2.4-5.3 N at most) and
+// torque errors of 0.04-0.27 N m RMS (Table 3: 0.03 N m): joints 2, 4 and 6 share the world y axis at
+// q0, so their offsets alias into an EE torque about y. tests/integration/test_sim_estimation.cpp
+// measures this.
 struct TorqueSensorNoise {
-  ArmVector noise_std = (ArmVector() << 0.1, 0.1, 0.1, 0.1, 0.05, 0.05, 0.05).finished();
-  ArmVector bias_max = (ArmVector() << 0.3, 0.3, 0.3, 0.3, 0.1, 0.1, 0.1).finished();
+  ArmVector noise_std = (ArmVector() << 0.1, 0.1, 0.1, 0.1, 0.02, 0.02, 0.02).finished();
+  ArmVector bias_max = (ArmVector() << 0.2, 0.2, 0.2, 0.2, 0.02, 0.02, 0.02).finished();
   int delay_cycles = 1;
 };
 
