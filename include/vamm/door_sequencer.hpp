@@ -1,0 +1,376 @@
+#pragma once
+// The phases of the door-opening task (Sec. 4.3, Fig. 13a): (A) the base side-steps the ground
+// obstacles, (B) the robot advances to the handle, (C) the gripper closes on it, (D) the end-effector
+// presses the lever, (E) the door is pushed open. Each cycle the sequencer advances its clock, moves
+// from phase to phase on time or on events, and produces both references of the dual-trajectory
+// controller: the end-effector pose and twist x_e^r (input of the admittance, eq. 10-11) and the base
+// pose and rate x_b^d (eq. 3), at constant yaw.
+//
+// A ends, and B ends, on time (A is the base path up to its last leg; B is the last leg with the
+// end-effector's move to the pre-grasp pose, then the insertion onto the bar). C waits for the grasp to
+// engage (and for the gripper's closing time), and gives up after a timeout. D presses the lever; E
+// starts once the latch has let go (the caller's event: lever past the release angle, or a latch
+// sensor) or, failing that, a timeout after the press arc has ended. E swings the door with the lever
+// held down while the base follows a fraction of the grasp point's planar motion due to the swing (the
+// paper's base "planned to follow the EE's motion"). Every hand-over is at rest except D -> E when the latch
+// lets go early, where the lever keeps its own timing, so the reference velocity is continuous throughout.
+#include <cmath>
+#include <cstdint>
+
+#include "vamm/base_path.hpp"
+#include "vamm/detail/minimum_jerk.hpp"
+#include "vamm/door.hpp"
+#include "vamm/door_trajectory.hpp"
+#include "vamm/error.hpp"
+#include "vamm/pose.hpp"
+#include "vamm/quaternion.hpp"
+#include "vamm/status.hpp"
+
+namespace vamm {
+
+enum class DoorPhase : std::uint8_t { Idle, Avoid, Approach, Grasp, Press, Push, Done, Aborted };
+
+// The paper's letters A-E; '-' before the plan, after the end or after an abort.
+constexpr char phase_letter(DoorPhase phase) noexcept {
+  switch (phase) {
+    case DoorPhase::Avoid:
+      return 'A';
+    case DoorPhase::Approach:
+      return 'B';
+    case DoorPhase::Grasp:
+      return 'C';
+    case DoorPhase::Press:
+      return 'D';
+    case DoorPhase::Push:
+      return 'E';
+    default:
+      return '-';
+  }
+}
+
+constexpr const char* to_string(DoorPhase phase) noexcept {
+  switch (phase) {
+    case DoorPhase::Idle:
+      return "idle";
+    case DoorPhase::Avoid:
+      return "avoid";
+    case DoorPhase::Approach:
+      return "approach";
+    case DoorPhase::Grasp:
+      return "grasp";
+    case DoorPhase::Press:
+      return "press";
+    case DoorPhase::Push:
+      return "push";
+    case DoorPhase::Done:
+      return "done";
+    case DoorPhase::Aborted:
+      return "aborted";
+  }
+  return "unknown";
+}
+
+// What the robot observed this cycle. Both are latched: once seen, they count for the rest of the task.
+struct DoorEvents {
+  bool grasp_engaged = false;   // the gripper holds the bar
+  bool latch_released = false;  // the lever is past the latch release angle (or a latch sensor says so)
+};
+
+template <typename Scalar_>
+struct DoorSequencerParameters {
+  using Scalar = Scalar_;
+  DoorTrajectoryParameters<Scalar> trajectory;
+  BasePathParameters<Scalar> base_path;
+  Scalar approach_duration = Scalar(4.0);     // least time of B's move to the pre-grasp pose [s]
+  Scalar grasp_duration = Scalar(1.0);        // the gripper's closing time: C lasts at least this [s]
+  Scalar grasp_timeout = Scalar(6.0);         // C without an engaged grasp -> Aborted [s]
+  Scalar release_timeout = Scalar(2.0);       // after the press arc, E starts even without the event [s]
+  Scalar base_follow_fraction = Scalar(0.5);  // share of the EE's planar motion in E that the base takes
+
+  Validation validate() const noexcept {
+    const Validation own_trajectory = trajectory.validate();
+    if (!own_trajectory.valid()) return own_trajectory;
+    const Validation own_path = base_path.validate();
+    if (!own_path.valid()) return own_path;
+    if (!(approach_duration > Scalar(0)) || !std::isfinite(approach_duration))
+      return Validation::failure("approach_duration", double(approach_duration), "must be finite and > 0");
+    if (!(grasp_duration >= Scalar(0)) || !std::isfinite(grasp_duration))
+      return Validation::failure("grasp_duration", double(grasp_duration), "must be finite and >= 0");
+    if (!(grasp_timeout >= grasp_duration) || !std::isfinite(grasp_timeout))
+      return Validation::failure("grasp_timeout", double(grasp_timeout),
+                                 "must be finite and >= grasp_duration");
+    if (!(release_timeout >= Scalar(0)) || !std::isfinite(release_timeout))
+      return Validation::failure("release_timeout", double(release_timeout), "must be finite and >= 0");
+    if (!(base_follow_fraction >= Scalar(0)) || !(base_follow_fraction <= Scalar(1)))
+      return Validation::failure("base_follow_fraction", double(base_follow_fraction), "must lie in [0, 1]");
+    return Validation{};
+  }
+};
+
+template <typename Scalar_, int MaxObstacles_ = 8>
+class DoorSequencer {
+ public:
+  using Scalar = Scalar_;
+  using Vector2 = vamm::Vector2<Scalar>;
+  using Vector3 = vamm::Vector3<Scalar>;
+  using Parameters = DoorSequencerParameters<Scalar>;
+  using Path = BasePath<Scalar, MaxObstacles_>;
+
+  // planned_door: the door as the robot believes it to be (estimated parameters); the references
+  // are planned from it, and the admittance absorbs what it gets wrong.
+  DoorSequencer(const Door<Scalar>& planned_door, const Parameters& parameters = Parameters())
+      : parameters_(parameters),
+        trajectory_(planned_door, parameters.trajectory),
+        path_(parameters.base_path) {
+    validation_ = validate();
+    require(validation_);
+  }
+
+  Validation validate() const noexcept {
+    const Validation own = parameters_.validate();
+    if (!own.valid()) return own;
+    return trajectory_.validate();
+  }
+  bool valid() const noexcept { return validation_.valid(); }
+
+  PlanStatus add_obstacle(const GroundBox<Scalar>& box) noexcept { return path_.add_obstacle(box); }
+  void clear_obstacles() noexcept { path_.clear_obstacles(); }
+
+  // Plans the task from the present end-effector pose and base pose q_b = [x, y, theta]; the base
+  // stops where the end-effector keeps, at the grasp, the planar offset from the base it has now.
+  template <typename BaseDerived>
+  PlanStatus plan(const Pose<Scalar>& ee_start, const Eigen::MatrixBase<BaseDerived>& base_start) noexcept {
+    if (!ee_start.is_finite() || !base_start.allFinite()) return PlanStatus::NonFiniteInput;
+    const Vector2 reach = ee_start.position.template head<2>() - base_start.template head<2>();
+    const Vector2 goal = trajectory_.grasp_pose().position.template head<2>() - reach;
+    return plan(ee_start, base_start, goal);
+  }
+
+  // As above with the base's stopping point (world x, y) given.
+  template <typename BaseDerived, typename GoalDerived>
+  PlanStatus plan(const Pose<Scalar>& ee_start, const Eigen::MatrixBase<BaseDerived>& base_start,
+                  const Eigen::MatrixBase<GoalDerived>& base_goal) noexcept {
+    if (!valid()) return PlanStatus::InvalidConfiguration;
+    if (!ee_start.is_finite() || !base_start.allFinite() || !base_goal.allFinite())
+      return PlanStatus::NonFiniteInput;
+    const PlanStatus planned = path_.plan(base_start.template head<2>(), base_goal, base_start(2));
+    if (planned != PlanStatus::Ok) return planned;
+    ee_start_ = Pose<Scalar>{ee_start.position, ee_start.orientation.normalized()};
+    base_start_ = base_start;
+    const int legs = path_.segment_count();
+    avoid_end_ = legs >= 2 ? path_.segment_start_time(legs - 1) : Scalar(0);
+    const Scalar last_leg = legs >= 1 ? path_.segment_duration(legs - 1) : Scalar(0);
+    approach_move_ = last_leg > parameters_.approach_duration ? last_leg : parameters_.approach_duration;
+    approach_end_ = avoid_end_ + approach_move_ + parameters_.trajectory.insert_duration;
+    time_ = Scalar(0);
+    grasp_seen_ = false;
+    latch_seen_ = false;
+    enter(avoid_end_ > Scalar(0) ? DoorPhase::Avoid : DoorPhase::Approach, Scalar(0));
+    compute_references();
+    return PlanStatus::Ok;
+  }
+
+  // One control cycle: advance by dt, take the events, hand over phases, update both references.
+  // Without a plan, or on a bad dt, the rates are zero and nothing else changes.
+  Status update(const DoorEvents& events, Scalar dt) noexcept {
+    if (!valid() || phase_ == DoorPhase::Idle) return hold(Status::InvalidConfiguration);
+    if (!(dt > Scalar(0)) || !std::isfinite(dt)) return hold(Status::InvalidTimeStep);
+    time_ += dt;
+    if (phase_ >= DoorPhase::Approach) grasp_seen_ = grasp_seen_ || events.grasp_engaged;
+    if (phase_ >= DoorPhase::Press) latch_seen_ = latch_seen_ || events.latch_released;
+    advance_phase();
+    compute_references();
+    return Status::Ok;
+  }
+
+  DoorPhase phase() const noexcept { return phase_; }
+  Scalar time() const noexcept { return time_; }
+  Scalar phase_time() const noexcept { return time_ - phase_start_; }
+  bool finished() const noexcept { return phase_ == DoorPhase::Done || phase_ == DoorPhase::Aborted; }
+
+  const Pose<Scalar>& ee_pose() const noexcept { return ee_pose_; }
+  const Twist<Scalar>& ee_twist() const noexcept { return ee_twist_; }
+  const Vector3& base_pose() const noexcept { return base_pose_; }  // [x, y, theta]
+  const Vector3& base_rate() const noexcept { return base_rate_; }  // [x', y', theta'] (theta' = 0)
+  // The planned lever and door angles behind the present reference (zero before D).
+  Scalar lever_reference() const noexcept { return lever_reference_; }
+  Scalar door_reference() const noexcept { return door_reference_; }
+
+  // The planned length of a phase; for the event-driven C, D and E the length when events come on time.
+  Scalar nominal_duration(DoorPhase phase) const noexcept {
+    switch (phase) {
+      case DoorPhase::Avoid:
+        return avoid_end_;
+      case DoorPhase::Approach:
+        return approach_end_ - avoid_end_;
+      case DoorPhase::Grasp:
+        return parameters_.grasp_duration;
+      case DoorPhase::Press:
+        return parameters_.trajectory.press_duration;
+      case DoorPhase::Push:
+        return parameters_.trajectory.swing_duration;
+      default:
+        return Scalar(0);
+    }
+  }
+
+  Vector2 base_goal() const noexcept {
+    return path_.planned() ? path_.waypoint(path_.waypoint_count() - 1) : base_start_.template head<2>();
+  }
+  const Path& base_path() const noexcept { return path_; }
+  const DoorTrajectory<Scalar>& trajectory() const noexcept { return trajectory_; }
+  const Door<Scalar>& door() const noexcept { return trajectory_.door(); }
+  const Parameters& parameters() const noexcept { return parameters_; }
+
+ private:
+  Status hold(Status status) noexcept {
+    ee_twist_.setZero();
+    base_rate_.setZero();
+    return status;
+  }
+
+  void enter(DoorPhase phase, Scalar start) noexcept {
+    phase_ = phase;
+    phase_start_ = start;
+  }
+
+  // Time-driven hand-overs start at their planned instant, event-driven ones at the cycle that sees
+  // the event (so that their motion starts from rest at the pose the previous phase holds).
+  void advance_phase() noexcept {
+    if (phase_ == DoorPhase::Avoid && time_ >= avoid_end_) enter(DoorPhase::Approach, avoid_end_);
+    if (phase_ == DoorPhase::Approach && time_ >= approach_end_) enter(DoorPhase::Grasp, approach_end_);
+    if (phase_ == DoorPhase::Grasp) {
+      if (grasp_seen_ && phase_time() >= parameters_.grasp_duration) {
+        enter(DoorPhase::Press, time_);
+        press_start_ = time_;
+      } else if (phase_time() >= parameters_.grasp_timeout) {
+        enter(DoorPhase::Aborted, time_);
+        return;
+      }
+    }
+    const Scalar press_elapsed = time_ - press_start_;
+    const Scalar press_duration = parameters_.trajectory.press_duration;
+    if (phase_ == DoorPhase::Press &&
+        (latch_seen_ || press_elapsed >= press_duration + parameters_.release_timeout)) {
+      enter(DoorPhase::Push, time_);
+      swing_start_ = time_;
+    }
+    if (phase_ == DoorPhase::Push && time_ - swing_start_ >= parameters_.trajectory.swing_duration &&
+        press_elapsed >= press_duration)
+      enter(DoorPhase::Done, time_);
+  }
+
+  void compute_references() noexcept {
+    switch (phase_) {
+      case DoorPhase::Avoid:
+      case DoorPhase::Approach:
+        travel_references();
+        break;
+      case DoorPhase::Grasp:
+        ee_pose_ = trajectory_.grasp_pose();
+        ee_twist_.setZero();
+        hold_base_at_goal();
+        break;
+      case DoorPhase::Press:
+      case DoorPhase::Push:
+      case DoorPhase::Done:
+        arc_references();
+        break;
+      default:
+        hold(Status::Ok);
+        break;
+    }
+  }
+
+  // A and B: the base on its path; the end-effector carried by it (its initial pose moved with the
+  // base), in B blended into the pre-grasp pose and then inserted onto the bar.
+  void travel_references() noexcept {
+    Vector2 base_position = base_start_.template head<2>();
+    Vector2 base_velocity = Vector2::Zero();
+    path_.sample(time_, base_position, base_velocity);
+    base_pose_ << base_position, base_start_(2);
+    base_rate_ << base_velocity, Scalar(0);
+    Vector3 carried = ee_start_.position;
+    carried.template head<2>() += base_position - base_start_.template head<2>();
+    ee_pose_ = Pose<Scalar>{carried, ee_start_.orientation};
+    ee_twist_.setZero();
+    ee_twist_.template head<2>() = base_velocity;
+    if (phase_ != DoorPhase::Approach) return;
+    const Scalar elapsed = time_ - avoid_end_;
+    if (elapsed > approach_move_) {
+      trajectory_.insertion(elapsed - approach_move_, ee_pose_, ee_twist_);
+      return;
+    }
+    const Pose<Scalar> pregrasp = trajectory_.pregrasp_pose();
+    Vector3 carried_end = ee_start_.position;
+    carried_end.template head<2>() += base_goal() - base_start_.template head<2>();
+    const Vector3 offset = pregrasp.position - carried_end;
+    Pose<Scalar> turned;
+    Twist<Scalar> turn;
+    minimum_jerk_pose(ee_start_, Pose<Scalar>{ee_start_.position, pregrasp.orientation}, elapsed,
+                      approach_move_, turned, turn);
+    const detail::MinimumJerk<Scalar> m = detail::minimum_jerk(elapsed, approach_move_);
+    ee_pose_.position += m.progress * offset;
+    ee_pose_.orientation = turned.orientation;
+    ee_twist_.template head<3>() += m.rate * offset;
+    ee_twist_.template tail<3>() = turn.template tail<3>();
+  }
+
+  // C, D, E: the base waits at its goal; in E it follows a fraction of the end-effector's planar motion.
+  void arc_references() noexcept {
+    const Scalar press_elapsed = time_ - press_start_;
+    const bool swinging = phase_ == DoorPhase::Push || phase_ == DoorPhase::Done;
+    const Scalar swing_elapsed = swinging ? time_ - swing_start_ : Scalar(-1);
+    trajectory_.door_arc(press_elapsed, swing_elapsed, ee_pose_, ee_twist_);
+    lever_reference_ = trajectory_.lever_profile(press_elapsed).progress;
+    door_reference_ = trajectory_.door_profile(swing_elapsed).progress;
+    hold_base_at_goal();
+    if (!swinging) return;
+    // The base follows the door's swing of the grasp point, not the lever press that may still be
+    // finishing when E starts: that share is zero, at rest, at E's start, so the base starts smoothly.
+    const Door<Scalar>& planned = door();
+    const Vector3 swung = ee_pose_.position - planned.grasp_position(lever_reference_, Scalar(0));
+    const Scalar lever_rate = trajectory_.lever_profile(press_elapsed).rate;
+    const Twist<Scalar> swing_twist =
+        ee_twist_ - planned.grasp_twist(lever_reference_, Scalar(0), lever_rate, Scalar(0));
+    const Scalar f = parameters_.base_follow_fraction;
+    base_pose_.template head<2>() += f * swung.template head<2>();
+    base_rate_.template head<2>() = f * swing_twist.template head<2>();
+  }
+
+  void hold_base_at_goal() noexcept {
+    base_pose_ << base_goal(), base_start_(2);
+    base_rate_.setZero();
+  }
+
+  Parameters parameters_;
+  DoorTrajectory<Scalar> trajectory_;
+  Path path_;
+  Validation validation_;
+
+  Pose<Scalar> ee_start_;
+  Vector3 base_start_ = Vector3::Zero();
+  Scalar avoid_end_ = Scalar(0);
+  Scalar approach_move_ = Scalar(0);
+  Scalar approach_end_ = Scalar(0);
+
+  DoorPhase phase_ = DoorPhase::Idle;
+  Scalar time_ = Scalar(0);
+  Scalar phase_start_ = Scalar(0);
+  Scalar press_start_ = Scalar(0);
+  Scalar swing_start_ = Scalar(0);
+  bool grasp_seen_ = false;
+  bool latch_seen_ = false;
+
+  Pose<Scalar> ee_pose_;
+  Twist<Scalar> ee_twist_ = Twist<Scalar>::Zero();
+  Vector3 base_pose_ = Vector3::Zero();
+  Vector3 base_rate_ = Vector3::Zero();
+  Scalar lever_reference_ = Scalar(0);
+  Scalar door_reference_ = Scalar(0);
+};
+
+template <int MaxObstacles_ = 8>
+using DoorSequencerd = DoorSequencer<double, MaxObstacles_>;
+
+}  // namespace vamm

@@ -1,0 +1,279 @@
+// The sequencer's cycle must not touch the heap: Eigen's runtime check is an eigen_assert, so
+// assertions stay on here (a forbidden allocation aborts the executable, failing the test).
+#undef NDEBUG
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "vamm/door_sequencer.hpp"
+
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+using Pose = vamm::Pose<double>;
+using Twist = vamm::Twist<double>;
+using Phase = vamm::DoorPhase;
+using Sequencer = vamm::DoorSequencer<double, 4>;
+
+const double kPi = std::acos(-1.0);
+const double kDt = 1e-3;
+
+struct Sample {
+  double t;
+  Phase phase;
+  Pose ee;
+  Twist ee_twist;
+  Vec3 base;
+  Vec3 base_rate;
+};
+
+// The Gen3 tool pose at q0 on the simulated base (arm 0.20 m ahead of the base centre, deck 0.30 m).
+Pose start_pose() {
+  return Pose{Vec3(0.738, -0.025, 1.195), vamm::from_euler_xyz(-kPi / 2, kPi / 2, -kPi / 2)};
+}
+
+vamm::GroundBox<double> obstacle(double y) {
+  vamm::GroundBox<double> b;
+  b.center = Vec2(0.7, y);
+  b.half_extents = Vec2(0.15, 0.15);
+  return b;
+}
+
+// An ideal robot: it tracks the references exactly, the grasp engages within 1 cm of the door's grasp
+// point, the latch lets go once the lever is past its release angle.
+template <typename Events>
+std::vector<Sample> run(Sequencer& sequencer, const Events& events, double until) {
+  std::vector<Sample> log;
+  log.reserve(static_cast<std::size_t>(until / kDt) + 2);
+  log.push_back({sequencer.time(), sequencer.phase(), sequencer.ee_pose(), sequencer.ee_twist(),
+                 sequencer.base_pose(), sequencer.base_rate()});
+  Eigen::internal::set_is_malloc_allowed(false);
+  while (sequencer.time() < until && !sequencer.finished()) {
+    const vamm::Status status = sequencer.update(events(sequencer), kDt);
+    Eigen::internal::set_is_malloc_allowed(true);
+    REQUIRE(status == vamm::Status::Ok);
+    log.push_back({sequencer.time(), sequencer.phase(), sequencer.ee_pose(), sequencer.ee_twist(),
+                   sequencer.base_pose(), sequencer.base_rate()});
+    Eigen::internal::set_is_malloc_allowed(false);
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  return log;
+}
+
+vamm::DoorEvents ideal_events(const Sequencer& s) {
+  vamm::DoorEvents e;
+  e.grasp_engaged = (s.ee_pose().position - s.door().grasp_position(0.0, 0.0)).norm() < 0.01;
+  e.latch_released = s.door().lever_past_release(s.lever_reference());
+  return e;
+}
+
+double first_time(const std::vector<Sample>& log, Phase phase) {
+  for (const Sample& s : log)
+    if (s.phase == phase) return s.t;
+  return -1.0;
+}
+
+// The time into the press at which a minimum-jerk lever profile reaches the release angle, by
+// bisection on s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5.
+double release_time(double press_duration) {
+  const double target = 35.0 / 45.0;
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 60; ++i) {
+    const double tau = 0.5 * (lo + hi);
+    (tau * tau * tau * (10 - 15 * tau + 6 * tau * tau) < target ? lo : hi) = tau;
+  }
+  return lo * press_duration;
+}
+
+}  // namespace
+
+TEST_CASE("door sequencer: phases A to E in order, on time and on events", "[door_sequencer]") {
+  Sequencer sequencer{vamm::Door<double>()};
+  sequencer.add_obstacle(obstacle(-0.35));
+  REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  CHECK(sequencer.phase() == Phase::Avoid);
+  const std::vector<Sample> log = run(sequencer, ideal_events, 120.0);
+  REQUIRE(sequencer.phase() == Phase::Done);
+
+  // The phases come in order, each once.
+  std::vector<Phase> order;
+  for (const Sample& s : log)
+    if (order.empty() || order.back() != s.phase) order.push_back(s.phase);
+  CHECK(order == std::vector<Phase>{Phase::Avoid, Phase::Approach, Phase::Grasp, Phase::Press, Phase::Push,
+                                    Phase::Done});
+  const auto& path = sequencer.base_path();
+  const auto& p = sequencer.parameters();
+  REQUIRE(path.segment_count() >= 2);
+  const double a_end = path.segment_start_time(path.segment_count() - 1);
+  const double b_move = std::max(path.segment_duration(path.segment_count() - 1), p.approach_duration);
+  const double b_end = a_end + b_move + p.trajectory.insert_duration;
+  CHECK(first_time(log, Phase::Approach) == Approx(a_end).margin(kDt));
+  CHECK(first_time(log, Phase::Grasp) == Approx(b_end).margin(kDt));
+  // The grasp engages at the end of the insertion, so C lasts the gripper's closing time.
+  const double d_start = first_time(log, Phase::Press);
+  CHECK(d_start == Approx(b_end + p.grasp_duration).margin(2 * kDt));
+  // E starts as the lever passes 35 deg, before the press arc has ended.
+  const double e_start = first_time(log, Phase::Push);
+  CHECK(e_start - d_start == Approx(release_time(p.trajectory.press_duration)).margin(2 * kDt));
+  CHECK(first_time(log, Phase::Done) == Approx(e_start + p.trajectory.swing_duration).margin(2 * kDt));
+  CHECK(sequencer.nominal_duration(Phase::Avoid) == Approx(a_end));
+  CHECK(sequencer.nominal_duration(Phase::Approach) == Approx(b_end - a_end));
+}
+
+TEST_CASE("door sequencer: references continuous, twists consistent with the poses", "[door_sequencer]") {
+  for (const double y : {-0.35, 0.05, 0.45}) {
+    CAPTURE(y);
+    Sequencer sequencer{vamm::Door<double>()};
+    sequencer.add_obstacle(obstacle(y));
+    REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+    const std::vector<Sample> log = run(sequencer, ideal_events, 120.0);
+    REQUIRE(sequencer.phase() == Phase::Done);
+    double worst_jump = 0.0, worst_mismatch = 0.0, worst_base_mismatch = 0.0;
+    for (std::size_t k = 1; k < log.size(); ++k) {
+      const Sample& a = log[k - 1];
+      const Sample& b = log[k];
+      worst_jump = std::max(worst_jump, (b.ee_twist - a.ee_twist).norm());
+      worst_jump = std::max(worst_jump, (b.base_rate - a.base_rate).norm());
+      // Trapezoidal rule: the pose change over a cycle is the mean twist times dt, to O(dt^3).
+      Twist change;
+      change.head<3>() = (b.ee.position - a.ee.position) / kDt;
+      change.tail<3>() = vamm::quat_log(vamm::error_quaternion(b.ee.orientation, a.ee.orientation)) / kDt;
+      worst_mismatch = std::max(worst_mismatch, (change - 0.5 * (a.ee_twist + b.ee_twist)).norm());
+      const Vec3 base_change = (b.base - a.base) / kDt;
+      worst_base_mismatch =
+          std::max(worst_base_mismatch, (base_change - 0.5 * (a.base_rate + b.base_rate)).norm());
+      CHECK(b.base(2) == 0.0);
+      CHECK(b.base_rate(2) == 0.0);
+    }
+    // A jump would be of the order of the speeds (0.01-0.3 m/s); smooth references change by
+    // acceleration times dt.
+    CHECK(worst_jump < 2e-3);
+    CHECK(worst_mismatch < 1e-5);
+    CHECK(worst_base_mismatch < 1e-5);
+    // The base keeps the margin from the obstacle all along (rectangle gap, computed here).
+    const vamm::GroundBox<double> box = obstacle(y);
+    const Vec2 half = sequencer.base_path().parameters().footprint_half_extents;
+    double least = 1e9;
+    for (const Sample& s : log) {
+      const double gx =
+          std::max(0.0, std::abs(s.base.x() - box.center.x()) - half.x() - box.half_extents.x());
+      const double gy =
+          std::max(0.0, std::abs(s.base.y() - box.center.y()) - half.y() - box.half_extents.y());
+      least = std::min(least, std::hypot(gx, gy));
+    }
+    CHECK(least >= sequencer.base_path().parameters().clearance_margin - 1e-9);
+  }
+}
+
+TEST_CASE("door sequencer: the references land on the planned door's poses", "[door_sequencer]") {
+  // Planned from an estimated door: hinge radius 3 cm longer, handle 2 cm lower (issue: compliance matters).
+  vamm::DoorParameters<double> estimate;
+  estimate.hinge_position.y() += 0.03;
+  estimate.lever_axis_distance += 0.03;
+  estimate.lever_height -= 0.02;
+  const vamm::Door<double> door(estimate);
+  Sequencer sequencer{door};
+  const Pose start = start_pose();
+  REQUIRE(sequencer.plan(start, Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  CHECK(sequencer.phase() == Phase::Approach);  // no obstacle: one leg, no avoidance phase
+  // The base stops where the tool keeps its initial planar offset from the base at the grasp.
+  const Vec2 reach = start.position.head<2>();
+  CHECK((sequencer.base_goal() - (door.grasp_position(0, 0).head<2>() - reach)).norm() < 1e-12);
+  std::vector<Sample> log = run(sequencer, ideal_events, 120.0);
+  const auto at_phase_start = [&](Phase phase) {
+    for (std::size_t k = 0; k < log.size(); ++k)
+      if (log[k].phase == phase) return log[k];
+    return log.back();
+  };
+  const Sample c = at_phase_start(Phase::Grasp);
+  CHECK((c.ee.position - door.grasp_position(0, 0)).norm() < 1e-9);
+  CHECK(vamm::quat_log(vamm::error_quaternion(c.ee.orientation, door.grasp_orientation(0, 0))).norm() < 1e-9);
+  CHECK((c.base.head<2>() - sequencer.base_goal()).norm() < 1e-12);
+  const Sample& end = log.back();
+  const double swing = sequencer.parameters().trajectory.swing_angle;
+  CHECK((end.ee.position - door.grasp_position(kPi / 4, swing)).norm() < 1e-9);
+  CHECK(end.ee_twist.norm() == 0.0);
+  // In E the base took half of the grasp point's planar motion by the swing.
+  const Vec2 swing_motion = (door.grasp_position(kPi / 4, swing) - door.grasp_position(kPi / 4, 0)).head<2>();
+  CHECK((end.base.head<2>() - sequencer.base_goal() - 0.5 * swing_motion).norm() < 1e-9);
+  CHECK(sequencer.door_reference() == Approx(swing));
+  CHECK(sequencer.lever_reference() == Approx(kPi / 4));
+}
+
+TEST_CASE("door sequencer: timeouts", "[door_sequencer]") {
+  const auto no_grasp = [](const Sequencer&) { return vamm::DoorEvents{}; };
+  Sequencer sequencer{vamm::Door<double>()};
+  REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  std::vector<Sample> log = run(sequencer, no_grasp, 120.0);
+  CHECK(sequencer.phase() == Phase::Aborted);
+  CHECK(first_time(log, Phase::Aborted) - first_time(log, Phase::Grasp) ==
+        Approx(sequencer.parameters().grasp_timeout).margin(2 * kDt));
+  CHECK(log.back().ee_twist.norm() == 0.0);
+  CHECK(log.back().base_rate.norm() == 0.0);
+
+  // The grasp engages but the latch never reports: E starts release_timeout after the press arc.
+  const auto grasp_only = [](const Sequencer& s) {
+    vamm::DoorEvents e;
+    e.grasp_engaged = s.phase() == Phase::Grasp;
+    return e;
+  };
+  REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  log = run(sequencer, grasp_only, 120.0);
+  CHECK(sequencer.phase() == Phase::Done);
+  const auto& p = sequencer.parameters();
+  CHECK(first_time(log, Phase::Push) - first_time(log, Phase::Press) ==
+        Approx(p.trajectory.press_duration + p.release_timeout).margin(2 * kDt));
+}
+
+TEST_CASE("door sequencer: bad inputs leave the state alone and zero the rates", "[door_sequencer]") {
+  Sequencer sequencer{vamm::Door<double>()};
+  CHECK(sequencer.update(vamm::DoorEvents{}, kDt) == vamm::Status::InvalidConfiguration);
+  CHECK(sequencer.phase() == Phase::Idle);
+  REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  for (int k = 0; k < 2000; ++k) sequencer.update(vamm::DoorEvents{}, kDt);
+  REQUIRE(sequencer.ee_twist().norm() > 0.0);
+  const double t = sequencer.time();
+  const Pose pose = sequencer.ee_pose();
+  CHECK(sequencer.update(vamm::DoorEvents{}, std::nan("")) == vamm::Status::InvalidTimeStep);
+  CHECK(sequencer.update(vamm::DoorEvents{}, -kDt) == vamm::Status::InvalidTimeStep);
+  CHECK(sequencer.time() == t);
+  CHECK((sequencer.ee_pose().position - pose.position).norm() == 0.0);
+  CHECK(sequencer.ee_twist().norm() == 0.0);
+  CHECK(sequencer.base_rate().norm() == 0.0);
+  // The next good cycle resumes where the references were.
+  CHECK(sequencer.update(vamm::DoorEvents{}, kDt) == vamm::Status::Ok);
+  CHECK((sequencer.ee_pose().position - pose.position).norm() < 1e-3);
+  Pose bad = start_pose();
+  bad.position.x() = std::nan("");
+  CHECK(sequencer.plan(bad, Vec3(0, 0, 0)) == vamm::PlanStatus::NonFiniteInput);
+  sequencer.add_obstacle(obstacle(0.0));
+  CHECK(sequencer.plan(start_pose(), Vec3(0.7, 0, 0)) == vamm::PlanStatus::StartBlocked);
+
+  vamm::DoorSequencerParameters<double> p;
+  p.base_follow_fraction = 1.5;
+  CHECK(std::string(p.validate().field) == "base_follow_fraction");
+  CHECK_THROWS_WITH(Sequencer(vamm::Door<double>(), p), Catch::Contains("base_follow_fraction"));
+  p = vamm::DoorSequencerParameters<double>();
+  p.grasp_timeout = 0.5;  // shorter than the gripper's closing time
+  CHECK(std::string(p.validate().field) == "grasp_timeout");
+  CHECK(vamm::phase_letter(Phase::Press) == 'D');
+  CHECK(std::string(vamm::to_string(Phase::Push)) == "push");
+}
+
+TEST_CASE("float sequencer runs the task", "[door_sequencer]") {
+  vamm::DoorSequencer<float, 2> sequencer{vamm::Door<float>()};
+  const Pose start = start_pose();
+  REQUIRE(sequencer.plan(vamm::Pose<float>{start.position.cast<float>(), start.orientation.cast<float>()},
+                         Eigen::Vector3f::Zero()) == vamm::PlanStatus::Ok);
+  vamm::DoorEvents events;
+  events.grasp_engaged = true;
+  events.latch_released = true;
+  for (int k = 0; k < 60000 && !sequencer.finished(); ++k) sequencer.update(events, 1e-3f);
+  CHECK(sequencer.phase() == Phase::Done);
+  const vamm::Door<double> door;
+  CHECK((sequencer.ee_pose().position.cast<double>() - door.grasp_position(kPi / 4, 0.7)).norm() < 1e-4);
+}
