@@ -49,6 +49,16 @@ vamm_add_benchmark_executable(vamm_benchmarks "")
 vamm_add_benchmark_executable(vamm_benchmarks_native "-march=native")
 set_target_properties(vamm_benchmarks_native PROPERTIES EXCLUDE_FROM_ALL ON)
 
+# The controller in the loop of the MuJoCo door scene, timed as a real-time factor.
+if(VAMM_HAVE_SIM)
+  add_executable(vamm_sim_closed_loop sim_closed_loop.cpp)
+  target_link_libraries(vamm_sim_closed_loop PRIVATE vamm::vamm vamm::sim vamm_warnings)
+  if(VAMM_BUILD_TESTS)
+    add_test(NAME vamm_sim_closed_loop_smoke COMMAND vamm_sim_closed_loop --seconds=0.5)
+    set_tests_properties(vamm_sim_closed_loop_smoke PROPERTIES LABELS benchmark TIMEOUT 120)
+  endif()
+endif()
+
 if(VAMM_BUILD_TESTS)
   add_test(NAME vamm_benchmarks_smoke
            COMMAND vamm_benchmarks --benchmark_min_time=0.002 --benchmark_filter=.)
