@@ -91,10 +91,12 @@ BENCH_RESULTS ?= benchmarks/results
 BENCH_ARGS ?= --benchmark_repetitions=5 --benchmark_min_time=0.2 --benchmark_report_aggregates_only=true
 .PHONY: bench
 bench: build
-	cmake --build $(BUILD) --target vamm_benchmarks vamm_benchmarks_native -j $(JOBS)
+	cmake --build $(BUILD) --target vamm_benchmarks vamm_benchmarks_native vamm_sim_closed_loop -j $(JOBS)
 	mkdir -p $(BENCH_RESULTS)
 	$(BUILD)/benchmarks/vamm_benchmarks $(BENCH_ARGS) --benchmark_out=$(BENCH_RESULTS)/vamm_benchmarks.json --benchmark_out_format=json
 	$(BUILD)/benchmarks/vamm_benchmarks_native $(BENCH_ARGS) --benchmark_out=$(BENCH_RESULTS)/vamm_benchmarks_native.json --benchmark_out_format=json
+	$(BUILD)/benchmarks/vamm_sim_closed_loop --seconds=10 --out=$(BENCH_RESULTS)/door_trial.json
+	PYTHONPATH=$(CURDIR)/$(BUILD)/python $(PYTHON) benchmarks/bench_python.py --out $(BENCH_RESULTS)/python.json
 	$(PYTHON) benchmarks/performance_table.py $(BENCH_RESULTS)
 
 # libFuzzer targets (tests/fuzz) under ASan + UBSan: replay the committed seed corpus, then fuzz each

@@ -2,8 +2,8 @@
 """Regenerates the README performance table from the results files of `make bench`.
 
 Reads <results>/vamm_benchmarks.json (portable release flags) and, when present,
-vamm_benchmarks_native.json (-march=native), python.json (bench_python.py) and door_trial.json (the
-closed-loop door trial); prints a Markdown table and writes it to <results>/performance_table.md.
+vamm_benchmarks_native.json (-march=native), python.json (bench_python.py) and door_trial.json (vamm_sim_closed_loop:
+the controller in the loop of the door scene); prints a Markdown table and writes it to <results>/performance_table.md.
 """
 import argparse
 import json
@@ -85,7 +85,7 @@ def table(results_dir):
     door = load(results_dir / "door_trial.json")
     if door:
         notes.append(
-            f"closed-loop door trial (MuJoCo, {door['simulated_s']:.1f} s simulated): "
+            f"controller in the loop of the MuJoCo door scene ({door['simulated_s']:.0f} s simulated): "
             f"{door['real_time_factor']:.0f}x real time (target >= {TARGET_REAL_TIME_FACTOR}x)"
         )
     machine = (
