@@ -24,9 +24,10 @@
   the panel face; positive angle = handle pressed down:
     throw 0 to 0.7854 rad (45 deg, BHMA typical);
     return spring 0.5 N m preload plus 1.0 N m/rad: stiffness 1 N m/rad, spring reference -0.5 rad; it
-    holds the lever up against its stop. Torque at the latch release angle: 0.5 + 0.611 = 1.11 N m
-    (11 N at the grasp point), under the 3.2 N m limit of BHMA A156.39;
-    damping 0.02 N m s/rad; lever mass 0.3 kg.
+    holds the lever up against its stop and against the lever's own weight (0.3 kg, centre of mass
+    0.05 m from the axis toward the hinge: 0.15 N m when horizontal). Torque needed at the latch
+    release angle: 0.5 + 0.611 - 0.12 = 0.99 N m (10 N at the grasp point), under the 3.2 N m limit of
+    BHMA A156.39; damping 0.02 N m s/rad.
   Latch "latch": a joint equality holding the hinge at 0 while active (at start). The harness switches it
   off (mjModel eq_active) once the lever passes vamm_latch_release = 35 deg, and on again when the door is
   back within 0.5 deg of closed with the lever released (the bolt snaps in). Softness solref 0.005 1.

@@ -399,6 +399,10 @@ void Simulation::measure() {
 
   measurement_.jacobian = arm_jacobian();
   measurement_.sensor_wrench = converted_sensor_wrench();
+  measurement_.grasp_wrench = grasp_wrench();
+  measurement_.contact_wrench = tool_contact_wrench();
+  measurement_.true_wrench =
+      measurement_.applied_wrench + measurement_.contact_wrench + measurement_.grasp_wrench;
   measurement_.estimator_status = estimator_.update(measurement_.tau_sensor, measurement_.tau_model,
                                                     measurement_.jacobian, control_period());
   measurement_.estimated_wrench = estimator_.wrench();
@@ -408,7 +412,9 @@ void Simulation::measure() {
 // MuJoCo's force/torque sensor gives the force and torque the parent (bracelet) exerts on the tool at
 // the sensor site, in the site frame. The tool is in equilibrium under that, its weight and f_ext, so
 // (statically, as a real sensor's gravity compensation assumes) f_ext = -F - m g and the torque about
-// the tool point follows from the lever arms of F and of the tool's weight.
+// the tool point follows from the lever arms of F and of the tool's weight. Exact for applied wrenches
+// and contacts; with the grasp weld engaged MuJoCo 2.2.2 gets the force right but not the torque (it
+// books the weld in cfrc_ext inconsistently), hence true_wrench.
 Vector6 Simulation::converted_sensor_wrench() const {
   const mjModel* m = physics_.model();
   const mjData* d = physics_.data();
@@ -424,6 +430,62 @@ Vector6 Simulation::converted_sensor_wrench() const {
   wrench.tail<3>() =
       -torque - (sensor_point - tool_point).cross(force) - (centre_of_mass - tool_point).cross(weight);
   return wrench;
+}
+
+// The weld's generalized force on the robot's dofs is J_r^T W for the wrench W it exerts at the tool
+// point (it acts on the tool body only), so W follows exactly from the weld's constraint rows.
+Vector6 Simulation::grasp_wrench() const {
+  if (!grasped()) return Vector6::Zero();
+  const mjModel* m = physics_.model();
+  const mjData* d = physics_.data();
+  Eigen::Matrix<double, kCoordinates, 1> generalized = Eigen::Matrix<double, kCoordinates, 1>::Zero();
+  for (int row = 0; row < d->nefc; ++row) {
+    if (d->efc_type[row] != mjCNSTR_EQUALITY || d->efc_id[row] != grasp_eq_) continue;
+    for (int i = 0; i < kCoordinates; ++i)
+      generalized(i) += d->efc_J[row * m->nv + robot_dof(i)] * d->efc_force[row];
+  }
+  const Eigen::Matrix<double, 6, kCoordinates> j = robot_jacobian();
+  return (j * j.transpose()).ldlt().solve(j * generalized);
+}
+
+// Contacts on the tool's geoms, as the wrench they exert on the tool at the tool point.
+Vector6 Simulation::tool_contact_wrench() const {
+  const mjModel* m = physics_.model();
+  const mjData* d = physics_.data();
+  const Vector3 tool_point = Eigen::Map<const Vector3>(d->site_xpos + 3 * tool_site_);
+  Vector6 wrench = Vector6::Zero();
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& contact = d->contact[c];
+    const bool tool_first = m->geom_bodyid[contact.geom1] == tool_body_;
+    const bool tool_second = m->geom_bodyid[contact.geom2] == tool_body_;
+    if (tool_first == tool_second) continue;
+    double local[6];
+    mj_contactForce(m, d, c, local);
+    // mj_contactForce gives the force of geom1 on geom2 in the contact frame (rows: normal, tangents).
+    const Eigen::Matrix3d frame =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(contact.frame);
+    const double sign = tool_second ? 1.0 : -1.0;
+    const Vector3 force = sign * frame.transpose() * Eigen::Map<const Vector3>(local);
+    const Vector3 torque = sign * frame.transpose() * Eigen::Map<const Vector3>(local + 3);
+    wrench.head<3>() += force;
+    wrench.tail<3>() += torque + (Eigen::Map<const Vector3>(contact.pos) - tool_point).cross(force);
+  }
+  return wrench;
+}
+
+int Simulation::robot_dof(int i) const {
+  return i < kBaseCoordinates ? base_dof_[i] : arm_dof_[i - kBaseCoordinates];
+}
+
+Eigen::Matrix<double, 6, kCoordinates> Simulation::robot_jacobian() const {
+  const mjModel* m = physics_.model();
+  std::vector<double> jacobian(static_cast<std::size_t>(6 * m->nv));
+  mj_jacSite(m, physics_.data(), jacobian.data(), jacobian.data() + 3 * m->nv, tool_site_);
+  Eigen::Matrix<double, 6, kCoordinates> result;
+  for (int row = 0; row < 6; ++row)
+    for (int i = 0; i < kCoordinates; ++i)
+      result(row, i) = jacobian[static_cast<std::size_t>(row * m->nv + robot_dof(i))];
+  return result;
 }
 
 // xfrc_applied acts at the body's centre of mass: move the torque there.
@@ -518,16 +580,7 @@ Vector6 Simulation::tool_twist() const {
   return twist;
 }
 
-ArmJacobian Simulation::arm_jacobian() const {
-  const mjModel* m = physics_.model();
-  std::vector<double> jacobian(static_cast<std::size_t>(6 * m->nv));
-  mj_jacSite(m, physics_.data(), jacobian.data(), jacobian.data() + 3 * m->nv, tool_site_);
-  ArmJacobian result;
-  for (int row = 0; row < 6; ++row)
-    for (int i = 0; i < kArmJoints; ++i)
-      result(row, i) = jacobian[static_cast<std::size_t>(row * m->nv + arm_dof_[i])];
-  return result;
-}
+ArmJacobian Simulation::arm_jacobian() const { return robot_jacobian().rightCols<kArmJoints>(); }
 
 double Simulation::door_angle() const { return has_door() ? physics_.data()->qpos[door_hinge_qpos_] : 0.0; }
 

@@ -93,8 +93,13 @@ struct Measurement {
   ArmVector tau_sensor = ArmVector::Zero();  // as read: + bias + noise, delayed
   ArmVector tau_model = ArmVector::Zero();   // the robot's model torques M q'' + C q' + g
   ArmJacobian jacobian = ArmJacobian::Zero();
-  Vector6 sensor_wrench = Vector6::Zero();     // wrist F/T sensor, converted, tool weight removed
+  // Wrist F/T site sensor, converted, tool weight removed (statically compensated, like a real one). Its
+  // torque is wrong while the grasp weld is engaged (MuJoCo 2.2.2); true_wrench is the ground truth.
+  Vector6 sensor_wrench = Vector6::Zero();
   Vector6 applied_wrench = Vector6::Zero();    // operator + apply_tool_wrench, at the tool point
+  Vector6 contact_wrench = Vector6::Zero();    // contacts on the tool's geoms
+  Vector6 grasp_wrench = Vector6::Zero();      // the grasp weld
+  Vector6 true_wrench = Vector6::Zero();       // applied + contact + grasp: the exact f_ext on the tool
   Vector6 estimated_wrench = Vector6::Zero();  // WrenchEstimator, filtered
   Vector6 estimated_raw = Vector6::Zero();     // WrenchEstimator before the filter
   Status estimator_status = Status::Ok;
@@ -219,6 +224,10 @@ class Simulation {
   void update_latch();
   void measure();
   Vector6 converted_sensor_wrench() const;
+  Vector6 grasp_wrench() const;
+  Vector6 tool_contact_wrench() const;
+  int robot_dof(int i) const;
+  Eigen::Matrix<double, 6, kCoordinates> robot_jacobian() const;
   Vector6 tool_wrench_to_xfrc(const Vector6& wrench) const;
 
   Physics physics_;

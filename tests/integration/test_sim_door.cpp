@@ -1,0 +1,243 @@
+// The default door behaves as door.xml states: closer law, latch that holds against a push until the
+// lever passes 35 degrees, a grasp that engages only within 1 cm and 5 degrees and then transmits force
+// without a spike.
+#include <catch2/catch.hpp>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "vamm/sim/simulation.hpp"
+
+namespace {
+
+using vamm::sim::Simulation;
+using vamm::sim::Vector6;
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+vamm::sim::SimulationOptions options() {
+  vamm::sim::SimulationOptions result = vamm::sim::SimulationOptions::ideal();
+  result.models_dir = std::string(VAMM_SOURCE_DIR) + "/sim/models";
+  return result;
+}
+
+// The door alone in front of the robot (no obstacle, which the base would overlap at the handle).
+vamm::sim::SceneSpec door_only() {
+  vamm::sim::SceneSpec spec;
+  spec.door = true;
+  return spec;
+}
+
+int dof_of(const Simulation& sim, const char* joint) {
+  const mjModel* m = sim.physics().model();
+  return m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, joint)];
+}
+
+// Arm configuration that puts the tool frame on the lever's grasp frame, by Newton steps on the
+// tool-site Jacobian with the base parked in front of the door.
+vamm::sim::Coordinates grasp_configuration(Simulation& sim) {
+  vamm::sim::Coordinates q = Simulation::paper_q0();
+  q(0) = 1.38;
+  q(1) = 0.025;
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    sim.reset(q);
+    const mjData* d = sim.physics().data();
+    const int site = mj_name2id(sim.physics().model(), mjOBJ_SITE, "grasp");
+    const Eigen::Vector3d target = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
+    const Eigen::Matrix3d target_rotation =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
+    const vamm::Pose<double> tool = sim.tool_pose();
+    Vector6 error;
+    error.head<3>() = target - tool.position;
+    const Eigen::AngleAxisd rotation(target_rotation * tool.orientation.toRotationMatrix().transpose());
+    error.tail<3>() = rotation.angle() * rotation.axis();
+    if (error.norm() < 1e-12) break;
+    const vamm::sim::ArmVector step =
+        sim.arm_jacobian().jacobiSvd(Eigen::ComputeFullU | Eigen::ComputeFullV).solve(error);
+    q.tail<7>() += step;
+  }
+  sim.reset(q);
+  return q;
+}
+
+void hold(Simulation& sim, const vamm::sim::ArmVector& target) {
+  sim.set_arm_velocities(5.0 * (target - sim.arm_positions()));
+}
+
+}  // namespace
+
+TEST_CASE("the hinge carries the stated closer, damping and friction loss") {
+  Simulation sim(door_only(), options());
+  const mjModel* m = sim.physics().model();
+  const int hinge = mj_name2id(m, mjOBJ_JOINT, "door_hinge");
+  CHECK(m->dof_damping[dof_of(sim, "door_hinge")] == 2.0);
+  CHECK(m->dof_frictionloss[dof_of(sim, "door_hinge")] == 0.5);
+  // Closer torque at rest: -(4 + 3 theta), from the joint spring.
+  mjData* d = sim.physics().data();
+  for (double angle : {0.0, 0.5, 1.2}) {
+    d->qpos[m->jnt_qposadr[hinge]] = angle;
+    sim.physics().synchronize();
+    mj_passive(m, d);
+    CHECK(d->qfrc_passive[dof_of(sim, "door_hinge")] == Approx(-(4.0 + 3.0 * angle)).epsilon(1e-6));
+  }
+  // Lever return spring: -(0.5 + 1.0 phi).
+  const int lever = mj_name2id(m, mjOBJ_JOINT, "lever_hinge");
+  d->qpos[m->jnt_qposadr[lever]] = 0.6;
+  sim.physics().synchronize();
+  mj_passive(m, d);
+  CHECK(d->qfrc_passive[dof_of(sim, "lever_hinge")] == Approx(-(0.5 + 0.6)).epsilon(1e-6));
+}
+
+TEST_CASE("the latch holds the door against a push until the lever passes 35 degrees, then it swings") {
+  Simulation sim(door_only(), options());
+  mjData* d = sim.physics().data();
+  const int hinge = dof_of(sim, "door_hinge");
+  const int lever = dof_of(sim, "lever_hinge");
+  // 30 N at the handle, 0.8 m from the hinge, in the opening direction: 24 N m against the closer's 4.
+  auto push = [&](double lever_torque) {
+    d->qfrc_applied[hinge] = 24.0;
+    d->qfrc_applied[lever] = lever_torque;
+  };
+  REQUIRE(sim.latched());
+  for (int k = 0; k < 1000; ++k) {
+    push(0.0);
+    sim.step();
+  }
+  CHECK(sim.door_angle() < 0.002);
+  CHECK(sim.latched());
+
+  // 0.9 N m on the lever, ramped in, turns it to about 30 degrees (return spring 0.5 + 1.0 phi, less
+  // the lever's own weight, 0.3 kg at 0.05 m): still latched.
+  for (int k = 0; k < 1000; ++k) {
+    push(0.9 * std::min(1.0, k / 500.0));
+    sim.step();
+  }
+  CHECK(sim.lever_angle() > 20.0 * kDegree);
+  CHECK(sim.lever_angle() < 35.0 * kDegree);
+  CHECK(sim.latched());
+  CHECK(sim.door_angle() < 0.002);
+
+  // Past 35 degrees the latch lets go and the push swings the door open.
+  for (int k = 0; k < 1000; ++k) {
+    push(1.5);
+    sim.step();
+  }
+  CHECK(sim.lever_angle() > 35.0 * kDegree);
+  CHECK_FALSE(sim.latched());
+  CHECK(sim.door_angle() > 0.3);
+
+  // Let go of everything: the closer brings the door back and the latch snaps in.
+  for (int k = 0; k < 15000 && !sim.latched(); ++k) {
+    push(0.0);
+    d->qfrc_applied[hinge] = 0.0;
+    sim.step();
+  }
+  CHECK(sim.latched());
+  CHECK(sim.door_angle() < 0.5 * kDegree);
+}
+
+TEST_CASE("the grasp engages only within 1 cm and 5 degrees of the grasp frame") {
+  Simulation sim(door_only(), options());
+  const vamm::sim::Coordinates at_handle = grasp_configuration(sim);
+  REQUIRE(sim.grasp_distance() < 1e-9);
+  REQUIRE(sim.grasp_angle() < 1e-9);
+
+  vamm::sim::Coordinates q = at_handle;
+  q(0) -= 0.012;  // base 12 mm back: the tool point follows rigidly
+  sim.reset(q);
+  CHECK(sim.grasp_distance() == Approx(0.012).epsilon(1e-6));
+  CHECK_FALSE(sim.try_grasp());
+  CHECK_FALSE(sim.grasped());
+
+  q = at_handle;
+  q(9) += 7.0 * kDegree;  // joint 7 turns the tool about its own axis, through the tool point
+  sim.reset(q);
+  CHECK(sim.grasp_distance() < 1e-9);
+  CHECK(sim.grasp_angle() == Approx(7.0 * kDegree).epsilon(1e-6));
+  CHECK_FALSE(sim.try_grasp());
+
+  q = at_handle;
+  q(0) -= 0.008;
+  q(9) += 4.0 * kDegree;
+  sim.reset(q);
+  CHECK(sim.try_grasp());
+  CHECK(sim.grasped());
+  sim.release_grasp();
+  CHECK_FALSE(sim.grasped());
+}
+
+TEST_CASE("an engaged grasp transmits force to the lever without a spike") {
+  Simulation sim(door_only(), options());
+  vamm::sim::Coordinates q = grasp_configuration(sim);
+  q(0) -= 0.006;  // grasp 6 mm off the nominal frame: the weld must hold this offset, not pull it in
+  sim.reset(q);
+  const vamm::sim::ArmVector arm = sim.arm_positions();
+
+  double before = 0.0, after = 0.0;
+  for (int k = 0; k < 600; ++k) {
+    if (k == 300) REQUIRE(sim.try_grasp());
+    hold(sim, arm);
+    sim.step();
+    const double force = sim.measurement().true_wrench.head<3>().norm();
+    (k < 300 ? before : after) = std::max(k < 300 ? before : after, force);
+  }
+  CHECK(before < 0.05);
+  CHECK(after < 0.5);
+  CHECK(sim.grasp_distance() == Approx(0.006).margin(5e-4));
+
+  // Turning the lever (2 N m on its axis, beyond its 0.5 N m preload) now pulls on the robot: the weld
+  // holds the lever where the arm holds the tool, and the tool feels the lever's pull.
+  const int lever = dof_of(sim, "lever_hinge");
+  for (int k = 0; k < 1000; ++k) {
+    sim.physics().data()->qfrc_applied[lever] = 2.0 * std::min(1.0, k / 300.0);
+    hold(sim, arm);
+    sim.step();
+  }
+  CHECK(sim.lever_angle() < 3.0 * kDegree);
+  const vamm::sim::Measurement& m = sim.measurement();
+  INFO("true " << m.true_wrench.transpose() << "\nestimate " << m.estimated_wrench.transpose() << "\nsensor "
+               << m.sensor_wrench.transpose());
+  CHECK(m.grasp_wrench.head<3>().norm() > 5.0);
+  CHECK(m.true_wrench == m.grasp_wrench);
+  // The joint-torque estimate (ideal model) and the exact constraint wrench agree to the solver's
+  // tolerance; the site sensor's force does too (MuJoCo 2.2.2 mis-places the weld in its torque).
+  CHECK((m.estimated_wrench - m.true_wrench).head<3>().norm() < 0.1);
+  CHECK((m.estimated_wrench - m.true_wrench).tail<3>().norm() < 0.05);
+  CHECK((m.sensor_wrench - m.true_wrench).head<3>().norm() < 0.1);
+
+  // Released, the same torque swings the lever down until the bar meets the lower finger: now a contact
+  // carries the pull, which the site sensor converts exactly (force and torque), as the estimate does.
+  sim.release_grasp();
+  for (int k = 0; k < 1000; ++k) {
+    hold(sim, arm);
+    sim.step();
+  }
+  const vamm::sim::Measurement& touched = sim.measurement();
+  INFO("true " << touched.true_wrench.transpose() << "\nsensor " << touched.sensor_wrench.transpose());
+  CHECK(sim.lever_angle() > 5.0 * kDegree);
+  CHECK(touched.grasp_wrench.norm() == 0.0);
+  CHECK(touched.contact_wrench.head<3>().norm() > 5.0);
+  CHECK((touched.sensor_wrench - touched.true_wrench).norm() < 0.05);
+  // Under contact MuJoCo's qacc satisfies the dynamics only to its soft-contact solution, so the ideal
+  // estimate (built on qacc) is off by a few tenths of a newton here (0.36 N seen).
+  CHECK((touched.estimated_wrench - touched.true_wrench).norm() < 0.5);
+}
+
+TEST_CASE("a weld switched on without the engagement pose would yank the tool (the reason for it)") {
+  Simulation sim(door_only(), options());
+  grasp_configuration(sim);
+  const vamm::sim::ArmVector arm = sim.arm_positions();
+  mjModel* m = sim.physics().model();
+  // MuJoCo 2.2.2's compiled eq_data holds the relative pose at qpos0: the tool 1.5 m from the handle.
+  m->eq_active[mj_name2id(m, mjOBJ_EQUALITY, "grasp")] = 1;
+  sim.physics().synchronize();
+  double peak = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    hold(sim, arm);
+    sim.step();
+    peak = std::max(peak, sim.measurement().true_wrench.head<3>().norm());
+  }
+  CHECK(peak > 100.0);
+}
