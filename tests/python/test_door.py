@@ -1,0 +1,159 @@
+"""Door model, door trajectory, base path and door sequencer through the Python bindings, each checked
+against an independent reference: the door model's numbers, rotations computed here with numpy,
+finite differences, and distances between rectangles computed here."""
+
+import math
+
+import numpy as np
+import pytest
+
+import vamm
+
+TOOL_Q0 = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+
+
+def rotation_matrix(wxyz):
+    w, x, y, z = wxyz
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def rz(angle):
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def rotation_vector(r):
+    """Rotation vector of a rotation matrix (angle below pi)."""
+    angle = math.acos(max(-1.0, min(1.0, (np.trace(r) - 1) / 2)))
+    if angle < 1e-12:
+        return np.zeros(3)
+    axis = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]]) / (2 * math.sin(angle))
+    return angle * axis
+
+
+def test_default_door_matches_the_door_model():
+    door = vamm.Door()
+    position, wxyz = door.grasp_pose(0.0, 0.0)
+    np.testing.assert_allclose(position, [2.12, 0.0, 1.0], atol=1e-12)
+    np.testing.assert_allclose(rotation_matrix(wxyz), TOOL_Q0, atol=1e-12)
+    np.testing.assert_allclose(door.push_direction(), [1, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(door.hinge_axis, [0, 0, 1], atol=1e-12)
+
+
+def test_press_and_swing_arcs_against_rotations_computed_here():
+    door = vamm.Door()
+    hinge = door.hinge_position
+    axis_point, axis = door.lever_axis_point(), door.lever_axis()
+    closed = door.grasp_position(0.0, 0.0)
+    for phi in np.linspace(0, math.pi / 4, 10):
+        p = door.grasp_position(phi, 0.0)
+        d = p - axis_point
+        assert np.linalg.norm(d - d.dot(axis) * axis) == pytest.approx(0.1, abs=1e-12)
+    assert door.grasp_position(math.pi / 4, 0.0)[2] == pytest.approx(1.0 - 0.1 * math.sin(math.pi / 4), abs=1e-12)
+    held = door.grasp_position(math.pi / 4, 0.0)
+    for theta in np.linspace(0, 1.2, 10):
+        np.testing.assert_allclose(door.grasp_position(math.pi / 4, theta), hinge + rz(theta) @ (held - hinge),
+                                   atol=1e-12)
+    assert np.linalg.norm(closed - held) > 0.05
+
+
+def test_trajectory_twists_are_finite_differences():
+    trajectory = vamm.DoorTrajectory(vamm.Door())
+    h = 1e-6
+    press = trajectory.parameters.press_duration
+    for press_elapsed, swing_elapsed in [(1.0, -1.0), (2.2, -1.0), (press + 2.0, 2.0), (2.5, 0.4)]:
+        p1, q1, _ = trajectory.door_arc(press_elapsed + h, swing_elapsed + h if swing_elapsed > 0 else -1.0)
+        p0, q0, _ = trajectory.door_arc(press_elapsed - h, swing_elapsed - h if swing_elapsed > 0 else -1.0)
+        _, _, twist = trajectory.door_arc(press_elapsed, swing_elapsed)
+        np.testing.assert_allclose(twist[:3], (p1 - p0) / (2 * h), atol=1e-7)
+        omega = rotation_vector(rotation_matrix(q1) @ rotation_matrix(q0).T) / (2 * h)
+        np.testing.assert_allclose(twist[3:], omega, atol=1e-6)
+    position, _, twist = trajectory.door_arc(press, -1.0)
+    np.testing.assert_allclose(position, vamm.Door().grasp_position(math.pi / 4, 0.0), atol=1e-12)
+    assert np.linalg.norm(twist) == 0.0
+    with pytest.raises(ValueError):
+        trajectory.door_arc(float("nan"))
+    bad = vamm.DoorTrajectoryParameters()
+    bad.swing_angle = 2.0
+    with pytest.raises(ValueError, match="swing_angle"):
+        vamm.DoorTrajectory(vamm.Door(), bad)
+
+
+def rectangle_gap(c1, h1, c2, h2):
+    gap = np.maximum(0.0, np.abs(np.asarray(c1) - np.asarray(c2)) - np.asarray(h1) - np.asarray(h2))
+    return float(np.hypot(*gap))
+
+
+@pytest.mark.parametrize("obstacle_y", [-0.35, 0.05, 0.45])
+def test_base_path_keeps_the_margin_in_the_three_scenarios(obstacle_y):
+    path = vamm.BasePath()
+    box = vamm.GroundBox([0.8, obstacle_y], [0.15, 0.15])
+    assert path.add_obstacle(box) == vamm.PlanStatus.OK
+    assert path.plan([0.0, 0.0], [1.6, 0.28]) == vamm.PlanStatus.OK
+    margin = path.parameters.clearance_margin
+    half = path.parameters.footprint_half_extents
+    times = np.arange(0.0, path.duration, 2e-3)
+    samples = [path.sample(t) for t in times]
+    gaps = [rectangle_gap(p, half, box.center, box.half_extents) for p, _ in samples]
+    assert min(gaps) >= margin - 1e-9
+    assert path.minimum_clearance == pytest.approx(min(gaps), abs=5e-4)
+    assert max(np.linalg.norm(v) for _, v in samples) <= path.parameters.max_speed + 1e-9
+    np.testing.assert_allclose(path.sample(path.duration)[0], [1.6, 0.28], atol=1e-12)
+    for t in path.segment_start_times:
+        assert np.linalg.norm(path.sample(t)[1]) < 1e-12
+    ys = np.array([p[1] for p, _ in samples])
+    if obstacle_y < 0.4:
+        assert ys.max() > obstacle_y + 0.15 + half[1] + margin - 1e-6
+    else:
+        assert ys.min() < obstacle_y - 0.15 - half[1] - margin + 1e-6
+
+
+def test_base_path_reports_blocked_goal():
+    path = vamm.BasePath()
+    path.add_obstacle(vamm.GroundBox([1.0, 0.0], [0.1, 0.1]))
+    assert path.plan([0.0, 0.0], [1.0, 0.0]) == vamm.PlanStatus.GOAL_BLOCKED
+    assert not path.planned
+
+
+def test_sequencer_runs_phases_a_to_e_with_continuous_references():
+    door = vamm.Door()
+    sequencer = vamm.DoorSequencer(door)
+    sequencer.add_obstacle(vamm.GroundBox([0.7, -0.35], [0.15, 0.15]))
+    ee_position = np.array([0.738, -0.025, 1.195])
+    ee_orientation = np.array([math.sqrt(0.5), 0.0, math.sqrt(0.5), 0.0])  # tool z along +x, x down (q0)
+    np.testing.assert_allclose(rotation_matrix(ee_orientation), TOOL_Q0, atol=1e-12)
+    assert sequencer.plan(ee_position, ee_orientation, [0.0, 0.0, 0.0]) == vamm.PlanStatus.OK
+    dt = 2e-3
+    letters, previous_twist, worst_jump = [], sequencer.ee_twist, 0.0
+    grasp_point = door.grasp_position(0.0, 0.0)
+    while not sequencer.finished and sequencer.time < 120.0:
+        engaged = np.linalg.norm(sequencer.ee_position - grasp_point) < 0.01
+        released = door.lever_past_release(sequencer.lever_reference)
+        assert sequencer.update(dt, engaged, released) == vamm.Status.OK
+        worst_jump = max(worst_jump, float(np.linalg.norm(sequencer.ee_twist - previous_twist)))
+        previous_twist = sequencer.ee_twist
+        if not letters or letters[-1] != sequencer.phase.letter:
+            letters.append(sequencer.phase.letter)
+    assert sequencer.phase == vamm.DoorPhase.DONE
+    assert "".join(letters) == "ABCDE-"
+    assert worst_jump < 5e-3
+    swing = sequencer.parameters.trajectory.swing_angle
+    np.testing.assert_allclose(sequencer.ee_position, door.grasp_position(math.pi / 4, swing), atol=1e-9)
+    assert sequencer.door_reference == pytest.approx(swing)
+    assert sequencer.base_pose[2] == 0.0
+    assert sequencer.update(float("nan")) == vamm.Status.INVALID_TIME_STEP
+
+
+def test_sequencer_validation_names_the_field():
+    parameters = vamm.DoorSequencerParameters()
+    parameters.base_follow_fraction = 2.0
+    with pytest.raises(ValueError, match="base_follow_fraction"):
+        vamm.DoorSequencer(vamm.Door(), parameters)
+    bad = vamm.DoorParameters()
+    bad.latch_release = 1.2
+    with pytest.raises(ValueError, match="latch_release"):
+        vamm.Door(bad)
