@@ -46,7 +46,10 @@ endfunction()
 vamm_add_benchmark_executable(vamm_benchmarks "")
 # The same cases built for this machine's instruction set, reported beside the portable numbers by
 # `make bench`; not part of the default build.
-vamm_add_benchmark_executable(vamm_benchmarks_native "-march=native")
+# Eigen's alignment stays at the 16 bytes that Debian's KDL was built with: KDL allocates the
+# Eigen vectors it shares with us, and a wider alignment assumed here crashes on them. GCC 12 reports
+# a false maybe-uninitialized inside its own AVX-512 intrinsics under Eigen.
+vamm_add_benchmark_executable(vamm_benchmarks_native "-march=native;-DEIGEN_MAX_ALIGN_BYTES=16;-Wno-maybe-uninitialized")
 set_target_properties(vamm_benchmarks_native PROPERTIES EXCLUDE_FROM_ALL ON)
 
 # The controller in the loop of the MuJoCo door scene, timed as a real-time factor.
