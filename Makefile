@@ -16,7 +16,7 @@ APT_PACKAGES := build-essential cmake ninja-build libeigen3-dev catch2 liburdfdo
                 clang libclang-rt-14-dev
 SUDO := $(if $(filter 0,$(shell id -u)),,sudo)
 
-.PHONY: all deps build test test-cpp test-asan test-aarch64 test-python test-consumer test-wheel test-fuzz demo format clean
+.PHONY: all deps build test test-cpp test-asan test-firmware test-aarch64 test-python test-consumer test-wheel test-fuzz demo format clean
 
 all: build
 
@@ -64,7 +64,7 @@ test-wheel: deps
 
 test:
 	@start=$$(date +%s)
-	$(MAKE) --no-print-directory test-cpp test-python test-consumer test-asan test-aarch64 test-wheel test-fuzz
+	$(MAKE) --no-print-directory test-cpp test-python test-consumer test-firmware test-asan test-aarch64 test-wheel test-fuzz
 	echo "make test: all passed in $$(( $$(date +%s) - start )) s"
 
 demo: build
@@ -75,6 +75,14 @@ format:
 
 clean:
 	rm -rf build
+
+# One controller cycle cross-compiled for a Cortex-M7: fails on any heap, exception, RTTI or iostream
+# reference, and reports the .text size and worst-case stack of the cycle.
+test-firmware: deps
+	cmake -S tests/firmware -B build/firmware -G Ninja -DCMAKE_TOOLCHAIN_FILE=$(CURDIR)/cmake/toolchains/cortex-m7.cmake
+	cmake --build build/firmware
+	ctest --test-dir build/firmware --output-on-failure -V -R firmware_report | grep -E "^[0-9]+: " | sed 's/^[0-9]*: //'
+	ctest --test-dir build/firmware --output-on-failure
 
 # The core suite cross-built for 64-bit ARM and run under qemu-user.
 AARCH64_BUILD ?= build/aarch64

@@ -8,9 +8,10 @@
 // The sign makes f_ext the wrench the environment exerts on the robot (DESIGN.md): a push on the tool
 // along +x gives f_ext(0) > 0. The tool's weight is removed because the model torques include the tool.
 // Fixed size, noexcept and allocation-free: fit for the 1 kHz loop.
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
+
+#include "vamm/detail/cholesky.hpp"
 
 #include "vamm/error.hpp"
 #include "vamm/status.hpp"
@@ -89,9 +90,9 @@ class WrenchEstimator {
     smallest_singular_value(gram, sigma_min, eigenvector);
     const Scalar damping2 = damping_squared(sigma_min);
 
-    const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> factor(gram +
-                                                         damping2 * Eigen::Matrix<Scalar, 6, 6>::Identity());
-    if (factor.info() != Eigen::Success) return Status::NumericalFailure;
+    const detail::Cholesky<Eigen::Matrix<Scalar, 6, 6>> factor(
+        gram + damping2 * Eigen::Matrix<Scalar, 6, 6>::Identity());
+    if (!factor.ok()) return Status::NumericalFailure;
     const Wrench raw = factor.solve(j.lazyProduct(tau_external));
     if (!raw.allFinite()) return Status::NumericalFailure;
 
@@ -138,9 +139,9 @@ class WrenchEstimator {
       return;
     }
     const Scalar shift = scale * Eigen::NumTraits<Scalar>::epsilon() * Scalar(16);
-    const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> factor(gram +
-                                                         shift * Eigen::Matrix<Scalar, 6, 6>::Identity());
-    if (factor.info() != Eigen::Success) {
+    const detail::Cholesky<Eigen::Matrix<Scalar, 6, 6>> factor(
+        gram + shift * Eigen::Matrix<Scalar, 6, 6>::Identity());
+    if (!factor.ok()) {
       sigma_min = Scalar(0);
       return;
     }

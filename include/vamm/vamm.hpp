@@ -20,3 +20,10 @@
 #include "vamm/redundancy.hpp"
 
 #include "vamm/estimation.hpp"
+
+#include "vamm/controller.hpp"
+
+#include "vamm/base_path.hpp"
+#include "vamm/door.hpp"
+#include "vamm/door_sequencer.hpp"
+#include "vamm/door_trajectory.hpp"

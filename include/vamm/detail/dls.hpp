@@ -3,9 +3,10 @@
 // A^T (A A^T + lambda^2 I)^-1 of eq. 5 through a Cholesky factor, and a lower bound of the smallest
 // singular value of A obtained from the inverse Gram matrix that the undamped pseudo-inverse needs
 // anyway (no SVD, no eigensolver: those reference the heap even for fixed sizes).
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
+
+#include "vamm/detail/cholesky.hpp"
 
 namespace vamm::detail {
 
@@ -84,9 +85,9 @@ bool damped_pseudo_inverse(const Eigen::MatrixBase<DerivedA>& a, typename Derive
 
   const Gram gram = a.lazyProduct(a.transpose());
   Gram inverse = Gram::Identity(a.rows(), a.rows());
-  Eigen::LLT<Gram> llt(gram);
-  const bool regular = llt.info() == Eigen::Success;
-  if (regular) llt.solveInPlace(inverse);
+  Cholesky<Gram> llt(gram);
+  const bool regular = llt.ok();
+  if (regular) llt.solve_in_place(inverse);
   outcome.sigma_min = regular ? std::sqrt(smallest_eigenvalue_from_inverse(inverse)) : Scalar(0);
 
   const Scalar damping2 = adaptive_damping_squared(outcome.sigma_min, threshold, max_damping);
@@ -94,10 +95,9 @@ bool damped_pseudo_inverse(const Eigen::MatrixBase<DerivedA>& a, typename Derive
   if (damping2 > Scalar(0)) {
     Gram damped = gram;
     damped.diagonal().array() += damping2;
-    llt.compute(damped);
-    if (llt.info() != Eigen::Success) return false;
+    if (!llt.compute(damped)) return false;
     inverse.setIdentity(a.rows(), a.rows());
-    llt.solveInPlace(inverse);
+    llt.solve_in_place(inverse);
   } else if (!regular) {
     return false;
   }
