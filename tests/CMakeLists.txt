@@ -25,6 +25,9 @@ file(GLOB VAMM_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/tes
 foreach(source ${VAMM_CORE_TESTS})
   vamm_add_test(${source})
 endforeach()
+# Built the way firmware builds the core, so that configuration errors are shown refused without throwing.
+target_compile_options(test_no_exceptions PRIVATE -fno-exceptions -fno-rtti)
+target_compile_definitions(test_no_exceptions PRIVATE CATCH_CONFIG_DISABLE_EXCEPTIONS)
 
 if(CMAKE_CROSSCOMPILING)
   return()
