@@ -32,7 +32,7 @@ WRENCH = np.array([12.0, -6.0, 3.0, 0.8, -0.4, 0.3])
 BASE_RATE = np.array([0.1, -0.05])
 DT = 1e-3
 EE_TRACKING_GAIN, BASE_TRACKING_GAIN = 40.0, 20.0
-EE_DAMPING, BASE_DAMPING = (0.02, 0.05), (0.005, 0.01)  # (threshold, max damping) of eq. 5
+EE_DAMPING, BASE_DAMPING = (0.01, 0.05), (0.01, 0.02)  # (threshold, max damping) of eq. 5, both sides
 
 # Table 2 and Sec. 4.3 of the paper: the nominal gains and the variable law's shaping.
 NOMINAL = {
@@ -302,7 +302,8 @@ def binding_controller(vamm):
                                  wheel_speed_limit=WHEEL_SPEED_LIMIT)
     if not hasattr(vamm, "Controller"):
         sys.exit("vamm has no Controller binding: nothing to compare")
-    return vamm.Controller(wmm, vamm.paper_variable_parameters())
+    return vamm.Controller(wmm, vamm.paper_variable_parameters(), ee_damping=vamm.AdaptiveDamping(*EE_DAMPING),
+                           base_damping=vamm.AdaptiveDamping(*BASE_DAMPING))
 
 
 def scenario(ee_pose):
