@@ -86,12 +86,13 @@ def table(results_dir):
     if door:
         notes.append(
             f"controller in the loop of the MuJoCo door scene ({door['simulated_s']:.0f} s simulated): "
-            f"{door['real_time_factor']:.0f}x real time (target >= {TARGET_REAL_TIME_FACTOR}x)"
+            f"{door['real_time_factor']:.1f}x real time (target >= {TARGET_REAL_TIME_FACTOR}x)"
         )
     machine = (
         f"Machine: {context.get('cpu_model', '?')}, {context['num_cpus']} cores at "
         f"{context['mhz_per_cpu']} MHz; {context.get('compiler', '?')}, flags `{context.get('cxx_flags', '?')}`; "
-        f"{context['date'][:10]}. Medians of CPU time over the repetitions; command: `{COMMAND}`."
+        f"{context['date'][:10]}, load average {context['load_avg'][0]:.1f} while measuring. Medians of CPU time "
+        f"over the repetitions (wall time is the larger under load); command: `{COMMAND}`."
     )
     return "\n".join(lines + [""] + [f"- {note}" for note in notes] + ["", machine]) + "\n"
 
