@@ -1,0 +1,44 @@
+"""The paper's Sec. 4 experiments in the MuJoCo harness: ``estimation`` (Table 3, Figs. 7-8),
+``tracking`` (Table 1, Figs. 3-5), ``hand-guiding`` (Table 4, Figs. 9-11) and ``door`` (Table 5,
+Figs. 13-15). Each writes ``<out>/<name>.json``, per-trial logs (NPZ) and PNG figures, and returns its
+summary. Trials run through any ``concurrent.futures.Executor`` (a process pool by default); the same
+seed gives the same results whatever the executor. Parameters: ``config.py`` next to this file.
+
+    from vamm.experiments import run
+    summary = run("door", "results", trials=4, seed=1, executor=my_cluster_executor)
+"""
+
+import pathlib
+
+from . import common
+
+NAMES = ["estimation", "tracking", "hand-guiding", "door"]
+
+
+def _module(name):
+    from . import door, estimation, hand_guiding, tracking
+
+    return {"estimation": estimation, "tracking": tracking, "hand-guiding": hand_guiding, "door": door}[name]
+
+
+def default_trials(name, config):
+    section = config[name.replace("-", "_")]
+    return section.get("trials_per_scenario", section.get("trials", 1))
+
+
+def run(name, out, trials=None, seed=1, executor=None, jobs=None, config=None, duration_s=None,
+        progress=True):
+    """Run one experiment; returns its summary (the content of its JSON file)."""
+    if name not in NAMES:
+        raise ValueError(f"unknown experiment {name!r}: one of {', '.join(NAMES)}")
+    config = config or common.load_config()
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    trials = trials or default_trials(name, config)
+    return _module(name).run(config, out, trials, seed, executor=executor, jobs=jobs, duration_s=duration_s,
+                             progress=progress)
+
+
+def table(name, summary):
+    """The markdown table of an experiment's summary beside the paper's numbers."""
+    return _module(name).table(summary)

@@ -1,0 +1,42 @@
+"""python -m vamm.experiments NAME --out DIR [--trials N] [--seed S] [--jobs J] [--demo] [--config FILE]"""
+
+import argparse
+import sys
+import time
+
+from . import NAMES, run, table
+from .common import load_config
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m vamm.experiments",
+                                     description="Rerun the paper's Sec. 4 experiments in simulation.")
+    parser.add_argument("name", choices=NAMES + ["all"])
+    parser.add_argument("--out", required=True, help="directory for the JSON, logs and figures")
+    parser.add_argument("--trials", type=int, default=None, help="trials (per scenario); default: config")
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--jobs", type=int, default=None, help="worker processes (default: CPU count)")
+    parser.add_argument("--duration", type=float, default=None,
+                        help="shorter trials for a quick check (s); default: the paper's lengths")
+    parser.add_argument("--demo", action="store_true", help="one trial per scenario, brief output")
+    parser.add_argument("--config", default=None, help="TOML file overriding parameters of config.py")
+    args = parser.parse_args(argv)
+    config = load_config(args.config)
+    names = NAMES if args.name == "all" else [args.name]
+    trials = 1 if args.demo else args.trials
+    for name in names:
+        start = time.monotonic()
+        summary = run(name, args.out, trials=trials, seed=args.seed, jobs=args.jobs, duration_s=args.duration,
+                      config=config)
+        print(f"\n## {name} ({time.monotonic() - start:.0f} s wall; results in {args.out})\n")
+        print(table(name, summary))
+        if args.demo and name == "door":
+            rates = [summary[s]["success_rate"] for s in ("scenario1", "scenario2", "scenario3", "scenario1_fixed")]
+            if min(rates) < 1.0:
+                print("\ndemo: a door trial failed")
+                return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

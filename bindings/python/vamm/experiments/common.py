@@ -1,0 +1,183 @@
+"""Shared pieces of the experiments: configuration, per-trial seeds, the executor map with a progress
+bar, statistics, the WMM model of the simulated robot, minimum-jerk profiles and log writing."""
+
+import concurrent.futures
+import copy
+import json
+import os
+import pathlib
+import tomllib
+
+import numpy as np
+
+from .config import CONFIG
+
+
+def load_config(override=None):
+    """The parameters of config.py, with the sections and names of a TOML file `override` replacing them."""
+    config = copy.deepcopy(CONFIG)
+    if override:
+        with open(override, "rb") as file:
+            for section, values in tomllib.load(file).items():
+                if section not in config:
+                    raise ValueError(f"{override}: unknown section [{section}]")
+                for key, value in values.items():
+                    if key not in config[section]:
+                        raise ValueError(f"{override}: unknown parameter {section}.{key}")
+                    config[section][key] = value
+    return config
+
+
+def trial_seeds(seed, name, count):
+    """Independent seeds per trial from (seed, experiment name): the same whatever runs them."""
+    key = [seed] + [ord(c) for c in name]
+    return [int(s.generate_state(1, np.uint64)[0]) for s in np.random.SeedSequence(key).spawn(count)]
+
+
+def run_trials(function, specs, executor=None, jobs=None, progress=True, label="trials"):
+    """function(spec) for every spec through a concurrent.futures.Executor (a process pool of `jobs`
+    workers if none is given); results in the order of specs, whatever order they finish in."""
+    own = executor is None
+    if own:
+        workers = jobs or min(len(specs), os.cpu_count() or 1)
+        executor = (concurrent.futures.ProcessPoolExecutor(max_workers=workers) if workers > 1
+                    else _SerialExecutor())
+    try:
+        futures = {executor.submit(function, spec): i for i, spec in enumerate(specs)}
+        results = [None] * len(specs)
+        bar = _progress(len(specs), label) if progress else None
+        for future in concurrent.futures.as_completed(futures):
+            results[futures[future]] = future.result()
+            if bar is not None:
+                bar.update(1)
+        if bar is not None:
+            bar.close()
+        return results
+    finally:
+        if own:
+            executor.shutdown()
+
+
+class _SerialExecutor(concurrent.futures.Executor):
+    """Runs each submission at once in this process (one job: no pool to start)."""
+
+    def submit(self, fn, *args, **kwargs):
+        future = concurrent.futures.Future()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except BaseException as error:  # noqa: BLE001 - handed to the caller through the future
+            future.set_exception(error)
+        return future
+
+
+def _progress(total, label):
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, desc=label, unit="trial", leave=False)
+
+
+def mean_std(values):
+    values = np.asarray(values, dtype=float)
+    if values.size == 0:
+        return [float("nan"), float("nan")]
+    return [float(values.mean()), float(values.std(ddof=1)) if values.size > 1 else 0.0]
+
+
+def minimum_jerk(t, start, duration):
+    """(s, s') of the minimum-jerk profile from 0 to 1 over [start, start + duration]."""
+    if duration <= 0.0:
+        return (1.0 if t >= start else 0.0), 0.0
+    u = min(max((t - start) / duration, 0.0), 1.0)
+    s = u**3 * (10.0 - 15.0 * u + 6.0 * u * u)
+    rate = 30.0 * u * u * (1.0 - u) ** 2 / duration if 0.0 < u < 1.0 else 0.0
+    return s, rate
+
+
+def quat_from_matrix(R):
+    """[w, x, y, z] of a rotation matrix (Shepperd's method, robust for every rotation)."""
+    trace = np.trace(R)
+    if trace > 0.0:
+        s = 2.0 * np.sqrt(1.0 + trace)
+        q = [0.25 * s, (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s]
+    else:
+        i = int(np.argmax(np.diag(R)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * np.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
+        q = np.zeros(4)
+        q[0] = (R[k, j] - R[j, k]) / s
+        q[1 + i] = 0.25 * s
+        q[1 + j] = (R[j, i] + R[i, j]) / s
+        q[1 + k] = (R[k, i] + R[i, k]) / s
+    q = np.asarray(q, dtype=float)
+    return q if q[0] >= 0.0 else -q
+
+
+def quat_from_axis_angle(axis, angle):
+    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    return np.concatenate([[np.cos(angle / 2.0)], np.sin(angle / 2.0) * axis])
+
+
+def quat_mul(a, b):
+    w1, v1, w2, v2 = a[0], np.asarray(a[1:]), b[0], np.asarray(b[1:])
+    return np.concatenate([[w1 * w2 - v1 @ v2], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
+
+
+def rotation_vector(q):
+    """The rotation vector (axis * angle, short way) of a unit quaternion [w, x, y, z]."""
+    q = q if q[0] >= 0.0 else -q
+    s = np.linalg.norm(q[1:])
+    if s < 1e-12:
+        return 2.0 * q[1:]
+    return 2.0 * np.arctan2(s, q[0]) * q[1:] / s
+
+
+def conjugate(q):
+    return np.array([q[0], -q[1], -q[2], -q[3]])
+
+
+def wmm_model(sim, config):
+    """The controller's model of the simulated WMM: its mecanum base, the Gen3 with the scene's tool,
+    mounted as wmm.xml states, wheels limited to the configured rim speed."""
+    import vamm
+
+    g = sim.geometry
+    limit = config["common"]["wheel_rim_speed_limit_m_s"] / g.wheel_radius
+    return vamm.MobileManipulator(sim.mecanum_base(), vamm.Chain.gen3(g.tool_length),
+                                  mount_xyz=np.asarray(g.mount_position), mount_yaw=g.mount_yaw,
+                                  wheel_speed_limit=limit)
+
+
+def write_json(path, data):
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(data, indent=2, default=_plain) + "\n")
+
+
+def _plain(value):
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"not serializable: {type(value)}")
+
+
+def save_log(directory, name, log):
+    directory = pathlib.Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(directory / f"{name}.npz", **{k: np.asarray(v) for k, v in log.items()})
+
+
+def figure_module():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def fmt(pair, digits=2):
+    m, s = pair
+    return f"{m:.{digits}f} ± {s:.{digits}f}"

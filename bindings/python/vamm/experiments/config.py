@@ -1,0 +1,95 @@
+"""Parameters of the Sec. 4 experiments in simulation, one place for all of them. The paper's own values
+(Sec. 4.1-4.3, Table 2, q0) are marked "paper"; everything the paper leaves open has its physical reason
+beside it. None is tuned to reach the paper's numbers. ``python -m vamm.experiments --config FILE.toml``
+overrides any of them (same sections and names)."""
+
+CONFIG = {
+    "common": {
+        "control_period_s": 0.001,  # paper: 1 kHz velocity-level control (Gen3 low-level loop)
+        # Rim speed of the mecanum wheels: 1.1 m/s is a Ridgeback-class platform's top speed.
+        "wheel_rim_speed_limit_m_s": 1.1,
+    },
+    "tracking": {
+        # Sec. 4.2: x_e^d = x_e0 + [R_e sin(pi t/10), -R_e/2 sin(pi t/5), 0, 0, 0, 0],
+        # x_b^d = x_b0 + [R_b cos(pi t/10) - R_b, R_b sin(pi t/10)], two cycles (40 s).
+        "duration_s": 40.0,  # paper: two cycles of the 20 s period
+        "ee_tracking_gain": 40.0,  # paper: K_e = 40 I
+        "base_tracking_gain": 20.0,  # paper: K_b = 20 I
+        "base_rows": [0, 1],  # paper Sec. 4.1: x_b has 2 entries (x, y)
+        "scenario1": {'radius_ee_m': 0.05, 'radius_base_m': 0.05},  # paper
+        "scenario2": {'radius_ee_m': 0.1, 'radius_base_m': 0.1},  # paper
+        "trials": 1,  # deterministic reference: one run per scenario
+    },
+    "hand_guiding": {
+        # The hand of the core-math issue: spring-damper from the tool to an anchor moved by a minimum-jerk
+        # profile (REFERENCE section 7; Figs. 9-11: contact 1.95-5.42 s, about 20 mm along x).
+        "duration_s": 10.0,  # paper Fig. 9-11: 10 s
+        "stiffness_n_m": 8000.0,  # a firm grip with co-contracted arm (endpoint stiffness > 5000 N/m)
+        "damping_n_s_m": 60.0,
+        "displacement_m": 0.02,  # paper: about 0.02 m along x
+        "start_s": 1.95,  # paper Fig. 9
+        "move_duration_s": 2.5,
+        "release_s": 5.42,  # paper Fig. 9
+        # Trial-to-trial spread, uniform in [1 - f, 1 + f] (timing: +- seconds, start and release together).
+        # The issue bounds each at 10 %: a person repeating a push varies grip and stroke by that much.
+        "variation": 0.1,
+        "timing_variation_s": 0.1,
+        "trials": 10,  # paper Table 4: ten trials
+        # Rotational variant: the operator twists the tool about the world z axis by 10 deg over the same
+        # timing. A hand turning a tool grips it with about 10 N m/rad (wrist stiffness under a firm grip is
+        # several N m/rad to tens of N m/rad) and little damping.
+        "rotation_angle_deg": 10.0,
+        "rotation_axis": [0.0, 0.0, 1.0],
+        "rotational_stiffness_n_m_rad": 10.0,
+        "rotational_damping_n_m_s_rad": 0.2,
+    },
+    "estimation": {
+        # Sec. 4.3 / Table 3: the admittance runs with zero desired wrench and a fixed reference while the
+        # operator pushes and twists the tool; the joint-torque estimate is compared with the wrist sensor.
+        # The harness's default sensor model (bias, noise, one cycle delay, 5 % mass and 5 mm COM errors).
+        "duration_s": 24.0,
+        "trials": 4,
+        # A sequence of pushes, each a minimum-jerk excursion of the hand's anchor and back: force
+        # excursions of 10-30 N and torques of 0.3-1 N m, what an operator applies to feel the compliance.
+        "push_m": 0.02,  # anchor stroke of each translational push
+        "twist_deg": 8.0,  # anchor rotation of each twist
+        "push_duration_s": 1.5,
+        "stiffness_n_m": 1500.0,  # a relaxed hand on the tool while probing it
+        "damping_n_s_m": 30.0,
+        "rotational_stiffness_n_m_rad": 8.0,
+        "rotational_damping_n_m_s_rad": 0.1,
+        "variation": 0.1,
+    },
+    "door": {
+        # Sec. 4.3: the door of the harness (door.xml), scenario 1 laid out as Fig. 13 (the base travels about
+        # 1.15 m in x and 0.28 m in y at constant yaw around one box); scenarios 2 and 3 shift the box by
+        # 0.4 m in +y each time (Fig. 15).
+        "trials_per_scenario": 4,  # paper Table 5
+        "duration_limit_s": 45.0,  # a trial that has not finished E by then counts as failed
+        "obstacle_x_m": 0.7,
+        "obstacle_y0_m": -0.35,  # scenario k: y0 + 0.4 k
+        "obstacle_shift_m": 0.4,  # paper Fig. 15
+        "obstacle_size_m": 0.3,  # "about 0.3 m" box, 0.25 m high
+        "obstacle_height_m": 0.25,
+        # Random variation per trial: the box stands within +-2 cm of its nominal place (it is placed by
+        # hand), and the robot's map of it is exact to +-1 cm (a LiDAR's ranging error).
+        "obstacle_jitter_m": 0.02,
+        "obstacle_map_error_m": 0.01,
+        # The estimated door the EE trajectory is planned from: hinge radius 3 cm longer and handle 2 cm lower
+        # than the true door. Before grasping, the robot sees the handle: the approach targets the observed
+        # bar, with a perception error of 3 mm (1 sigma) per axis, well within the gripper's 1 cm capture.
+        # The hinge axis is not visible from the handle: the lever-press and swing arcs keep the planned
+        # geometry, carried to the observed bar, so the +3 cm radius error stays and the admittance absorbs it.
+        "hinge_radius_error_m": 0.03,
+        "handle_height_error_m": -0.02,
+        "perception_sigma_m": 0.003,
+        # The swing the plan asks for (the target: at least 30 deg opened).
+        "swing_angle_deg": 40.0,
+        "base_rows": [0, 1, 2],  # paper: base orientation held constant (x, y and yaw)
+        "ee_tracking_gain": 40.0,  # paper Sec. 4.2
+        "base_tracking_gain": 20.0,
+        "success_door_angle_deg": 30.0,
+        # Oscillation of the force in D-E: peak-to-peak of the part above 2 Hz (paper: below 5 N, 0.2 N m).
+        "oscillation_cutoff_hz": 2.0,
+    },
+}

@@ -1,0 +1,309 @@
+"""Sec. 4.3 door opening in the simulator (Figs. 13-15, Table 5). The library's door sequencer plans
+phases A-E (avoid, approach, grasp, press, push) and the base path around the box from the *estimated*
+door; the controller (variable admittance by default, fixed for scenario1_fixed) tracks both
+references in the harness's door scene and reads the joint-torque wrench estimate.
+
+Estimated door and perception (config [door]): the plan's door has a hinge radius 3 cm longer and a
+handle 2 cm lower than the true one. A robot sees the handle before grasping it, so the EE reference is
+carried, during B, to the observed bar (true position plus a few mm of perception error); the hinge is
+not visible from the handle, so the lever-press and swing arcs keep the plan's geometry carried with
+it: their radius stays 3 cm too long and the admittance has to absorb the difference."""
+
+import numpy as np
+
+from . import common
+
+PAPER = {  # Table 5 (mean ± std over 4 trials); the text bounds the forces (< 30 N, < 0.6 N m)
+    "scenario1": {"peak_mb_error_mm": [0.62, 0.11], "rms_mb_error_mm": [0.37, 0.07],
+                  "peak_ee_force_n": [25.2, 3.4], "peak_ee_torque_nm": [0.56, 0.03]},
+    "scenario2": {"peak_mb_error_mm": [0.64, 0.12], "rms_mb_error_mm": [0.35, 0.08],
+                  "peak_ee_force_n": [23.5, 4.7], "peak_ee_torque_nm": [0.55, 0.03]},
+    "scenario3": {"peak_mb_error_mm": [0.62, 0.15], "rms_mb_error_mm": [0.41, 0.06],
+                  "peak_ee_force_n": [24.5, 3.9], "peak_ee_torque_nm": [0.55, 0.04]},
+}
+SCENARIOS = [("scenario1", 0, "variable"), ("scenario2", 1, "variable"), ("scenario3", 2, "variable"),
+             ("scenario1_fixed", 0, "fixed")]
+METRICS = ["peak_mb_error_mm", "rms_mb_error_mm", "peak_ee_force_n", "peak_ee_torque_nm",
+           "min_obstacle_clearance_m", "door_angle_rad", "oscillation_force_pp_n", "oscillation_torque_pp_nm",
+           "peak_ee_force_estimated_n", "duration_s"]
+
+
+def layout(cfg, index, rng):
+    """The true box (jittered by hand placement) and the robot's map of it (its ranging error)."""
+    dc = cfg["door"]
+    nominal = np.array([dc["obstacle_x_m"], dc["obstacle_y0_m"] + dc["obstacle_shift_m"] * index])
+    true = nominal + rng.uniform(-dc["obstacle_jitter_m"], dc["obstacle_jitter_m"], 2)
+    mapped = true + rng.uniform(-dc["obstacle_map_error_m"], dc["obstacle_map_error_m"], 2)
+    return true, mapped
+
+
+def estimated_door_parameters(cfg):
+    import vamm
+
+    dc = cfg["door"]
+    p = vamm.DoorParameters()
+    p.lever_axis_distance = p.lever_axis_distance + dc["hinge_radius_error_m"]
+    p.lever_height = p.lever_height + dc["handle_height_error_m"]
+    return p
+
+
+def trial(spec):
+    import vamm
+    import vamm.sim
+
+    from .hand_guiding import admittance_parameters
+
+    cfg, index, law = spec["config"], spec["index"], spec["law"]
+    dc = cfg["door"]
+    rng = np.random.default_rng(spec["seed"])
+    true_box, mapped_box = layout(cfg, index, rng)
+    size = dc["obstacle_size_m"]
+    scene = vamm.sim.SceneSpec.door_opening()
+    scene.obstacles = [vamm.sim.BoxObstacle(x=true_box[0], y=true_box[1], yaw=0.0, length=size, width=size,
+                                            height=dc["obstacle_height_m"])]
+    sim = vamm.sim.load(scene, seed=spec["seed"])
+    sim.reset(vamm.sim.Simulation.paper_q0())
+    sim.set_auto_grasp(True)
+    wmm = common.wmm_model(sim, cfg)
+    q = sim.measurement.q
+    pose0 = wmm.ee_pose(q)
+    p0, quat0 = pose0[:3, 3].copy(), common.quat_from_matrix(pose0[:3, :3])
+    controller = vamm.Controller(wmm, admittance_parameters(law), base_rows=dc["base_rows"],
+                                 ee_tracking_gain=dc["ee_tracking_gain"],
+                                 base_tracking_gain=dc["base_tracking_gain"])
+    controller.reset(p0, quat0)
+
+    true_door = vamm.Door()
+    planned_door = vamm.Door(estimated_door_parameters(cfg))
+    parameters = vamm.DoorSequencerParameters()
+    trajectory = parameters.trajectory
+    trajectory.swing_angle = np.radians(dc["swing_angle_deg"])
+    parameters.trajectory = trajectory
+    sequencer = vamm.DoorSequencer(planned_door, parameters)
+    sequencer.add_obstacle(vamm.GroundBox(mapped_box, [size / 2.0, size / 2.0]))
+    plan = sequencer.plan(p0, quat0, np.asarray(q[:3]))
+    if not plan.ok:
+        raise RuntimeError(f"door {spec['name']}: plan {plan}")
+    observed = true_door.grasp_position(0.0, 0.0) + rng.normal(0.0, dc["perception_sigma_m"], 3)
+    offset = observed - planned_door.grasp_position(0.0, 0.0)
+    approach_duration = sequencer.nominal_duration(vamm.DoorPhase.APPROACH)
+    path_waypoints = np.asarray(sequencer.base_path.waypoints)
+
+    dt = sim.control_period
+    steps = int(round(dc["duration_limit_s"] / dt))
+    names = [("t", 1), ("phase", 1), ("ee_ref", 3), ("ee", 3), ("base_ref", 3), ("base", 3), ("true", 6),
+             ("estimated", 6), ("door", 1), ("lever", 1), ("clearance", 1), ("stiffness", 6)]
+    log = {k: np.zeros((steps, n)) for k, n in names}
+    letters = "-ABCDE"
+    approach_start = None
+    grasped = released = False
+    count = 0
+    for k in range(steps):
+        m = sim.measurement
+        grasped = grasped or sim.grasped
+        released = released or not sim.latched
+        update = sequencer.update(dt, sim.grasped, not sim.latched)
+        if not update.ok:
+            raise RuntimeError(f"door {spec['name']}: sequencer {update}")
+        phase = sequencer.phase
+        if phase == vamm.DoorPhase.APPROACH and approach_start is None:
+            approach_start = sequencer.time
+        if approach_start is None:
+            s, rate = 0.0, 0.0
+        else:
+            s, rate = common.minimum_jerk(sequencer.time, approach_start, approach_duration)
+        ee_ref = sequencer.ee_position + s * offset
+        twist = np.asarray(sequencer.ee_twist).copy()
+        twist[:3] += rate * offset
+        base_ref, base_rate = np.asarray(sequencer.base_pose), np.asarray(sequencer.base_rate)
+        rows = dc["base_rows"]
+        status = controller.step(m.q, m.estimated_wrench, ee_ref, sequencer.ee_orientation, twist,
+                                 base_ref[rows], base_rate[rows], dt)
+        if status != vamm.Status.OK:
+            raise RuntimeError(f"door {spec['name']}: controller {status} at t = {m.time:.3f} s")
+        log["t"][k] = m.time
+        log["phase"][k] = max(letters.find(phase.letter), 0)
+        log["ee_ref"][k], log["ee"][k] = ee_ref, sim.tool_pose[0]
+        log["base_ref"][k], log["base"][k] = base_ref, sim.base_pose
+        log["true"][k], log["estimated"][k] = m.true_wrench, m.estimated_wrench
+        log["door"][k], log["lever"][k] = sim.door_angle, sim.lever_angle
+        log["clearance"][k] = sim.base_obstacle_clearance
+        gains = controller.report.admittance_gains
+        log["stiffness"][k] = np.concatenate([np.ravel(gains.translational.stiffness),
+                                              np.ravel(gains.rotational.stiffness)])
+        count = k + 1
+        if sequencer.finished or phase == vamm.DoorPhase.ABORTED:
+            break
+        sim.command(controller.command)
+        sim.step()
+    log = {key: value[:count] for key, value in log.items()}
+    log["planned_path"] = path_waypoints
+    log["obstacle_true"] = true_box
+    log["obstacle_mapped"] = mapped_box
+    log["obstacle_size"] = np.array([size])
+    result_metrics = metrics(log, cfg)
+    finished = sequencer.phase == vamm.DoorPhase.DONE
+    success = bool(finished and grasped and released
+                   and log["door"].max() >= np.radians(dc["success_door_angle_deg"])
+                   and result_metrics["min_obstacle_clearance_m"] > 0.0)
+    result_metrics.update({"grasped": grasped, "latch_released": released, "finished": finished,
+                           "final_phase": str(sequencer.phase)})
+    return {"name": spec["name"], "trial": spec["trial"], "success": success, "metrics": result_metrics,
+            "log": log}
+
+
+def oscillation(signal, t, cutoff_hz):
+    """Peak-to-peak, largest over the columns, of the part of signal above cutoff_hz."""
+    from scipy import signal as sp
+
+    if len(t) < 200:
+        return float("nan")
+    fs = 1.0 / (t[1] - t[0])
+    sos = sp.butter(2, cutoff_hz, btype="highpass", fs=fs, output="sos")
+    high = sp.sosfiltfilt(sos, signal, axis=0)
+    return float((high.max(axis=0) - high.min(axis=0)).max())
+
+
+def metrics(log, cfg):
+    t = log["t"][:, 0]
+    mb = np.linalg.norm(log["base_ref"][:, :2] - log["base"][:, :2], axis=1) * 1e3
+    de = log["phase"][:, 0] >= 4
+    cutoff = cfg["door"]["oscillation_cutoff_hz"]
+    return {
+        "peak_mb_error_mm": float(mb.max()), "rms_mb_error_mm": float(np.sqrt((mb**2).mean())),
+        "peak_ee_force_n": float(np.linalg.norm(log["true"][:, :3], axis=1).max()),
+        "peak_ee_torque_nm": float(np.linalg.norm(log["true"][:, 3:], axis=1).max()),
+        "peak_ee_force_estimated_n": float(np.linalg.norm(log["estimated"][:, :3], axis=1).max()),
+        "min_obstacle_clearance_m": float(log["clearance"][:, 0].min()),
+        "door_angle_rad": float(log["door"][:, 0].max()),
+        "oscillation_force_pp_n": oscillation(log["estimated"][de, :3], t[de], cutoff),
+        "oscillation_torque_pp_nm": oscillation(log["estimated"][de, 3:], t[de], cutoff),
+        "duration_s": float(t[-1]),
+        "base_travel_m": (log["base"][:, :2].max(axis=0) - log["base"][:, :2].min(axis=0)).tolist(),
+    }
+
+
+def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progress=True):
+    specs = []
+    seeds = common.trial_seeds(seed, "door", trials * len(SCENARIOS))
+    for i, (name, index, law) in enumerate(SCENARIOS):
+        for j in range(trials):
+            # The fixed-law run of scenario 1 meets the very same layouts and sensors as the variable one.
+            same = seeds[j] if law == "fixed" else seeds[i * trials + j]
+            specs.append({"config": cfg, "name": name, "index": index, "law": law, "seed": same, "trial": j})
+    results = common.run_trials(trial, specs, executor, jobs, progress, "door")
+    summary = {"trials_per_scenario": trials}
+    for name, _, law in SCENARIOS:
+        mine = [r for r in results if r["name"] == name]
+        for r in mine:
+            common.save_log(out / "logs" / "door", f"{name}_trial{r['trial']}", r["log"])
+        block = {"success_rate": float(np.mean([r["success"] for r in mine])), "law": law,
+                 "successes": int(sum(r["success"] for r in mine)), "trials": len(mine)}
+        for key in METRICS:
+            block[key] = common.mean_std([r["metrics"][key] for r in mine])
+        block["base_travel_m"] = np.mean([r["metrics"]["base_travel_m"] for r in mine], axis=0).tolist()
+        block["failures"] = [{k: r["metrics"][k] for k in ("grasped", "latch_released", "finished", "final_phase")}
+                             for r in mine if not r["success"]]
+        summary[name] = block
+    variable = summary["scenario1"]["peak_ee_force_n"][0]
+    summary["fixed_to_variable_peak_force_ratio"] = summary["scenario1_fixed"]["peak_ee_force_n"][0] / variable
+    summary["paper"] = PAPER
+    common.write_json(out / "door.json", summary)
+    figures(results, out, cfg)
+    return summary
+
+
+PHASE_COLOURS = {1: "#dde7f5", 2: "#e4f2dd", 3: "#f6ecd4", 4: "#f5dcdc", 5: "#e9def3"}
+
+
+def shade_phases(ax, log):
+    t, phase = log["t"][:, 0], log["phase"][:, 0]
+    for number, letter in enumerate("ABCDE", start=1):
+        inside = phase == number
+        if inside.any():
+            lo, hi = t[inside].min(), t[inside].max()
+            ax.axvspan(lo, hi, color=PHASE_COLOURS[number], zorder=0)
+            ax.text(0.5 * (lo + hi), 1.0, letter, transform=ax.get_xaxis_transform(), ha="center", va="bottom")
+
+
+def draw_box(ax, center, size, **style):
+    import matplotlib.patches as patches
+
+    ax.add_patch(patches.Rectangle((center[0] - size / 2, center[1] - size / 2), size, size, **style))
+
+
+def figures(results, out, cfg):
+    plt = common.figure_module()
+    first = {r["name"]: r["log"] for r in results if r["trial"] == 0}
+    log = first["scenario1"]
+    t = log["t"][:, 0]
+    size = float(log["obstacle_size"][0])
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    for i, axis in enumerate("xy"):
+        axes[0].plot(t, log["base_ref"][:, i], "--", label=f"MB {axis} reference")
+        axes[0].plot(t, log["base"][:, i], label=f"MB {axis}")
+    shade_phases(axes[0], log)
+    axes[0].set(xlabel="time [s]", ylabel="base position [m]")
+    axes[0].legend()
+    plot_paths(axes[1], log, size, cfg)
+    axes[1].set_title("Scenario 1: planned and actual base path")
+    fig.tight_layout()
+    fig.savefig(out / "fig13_door_base.png", dpi=120)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    for i, axis in enumerate("xyz"):
+        axes[0].plot(t, log["true"][:, i], label=f"f{axis} (true)")
+        axes[1].plot(t, log["true"][:, 3 + i], label=f"tau{axis} (true)")
+        axes[2].plot(t, log["ee"][:, i] - log["ee_ref"][:, i], label=f"{axis}")
+    axes[0].plot(t, np.linalg.norm(log["estimated"][:, :3], axis=1), "k", alpha=0.5, label="|f| estimated")
+    axes[0].set(ylabel="EE force [N]")
+    axes[1].set(ylabel="EE torque [N m]")
+    axes[2].set(ylabel="EE - reference [m]", xlabel="time [s]")
+    ax_door = axes[2].twinx()
+    ax_door.plot(t, np.degrees(log["door"][:, 0]), "k:", label="door angle")
+    ax_door.set_ylabel("door angle [deg]")
+    for ax in axes:
+        shade_phases(ax, log)
+        ax.legend(loc="upper left", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "fig14_door_ee.png", dpi=120)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(7, 6))
+    for name in ("scenario1", "scenario2", "scenario3"):
+        plot_paths(ax, first[name], size, cfg, label=name)
+    ax.set_title("Base paths of the three scenarios (obstacle to scale)")
+    fig.tight_layout()
+    fig.savefig(out / "fig15_door_scenarios.png", dpi=120)
+    plt.close(fig)
+
+
+def plot_paths(ax, log, size, cfg, label=None):
+    suffix = f" ({label})" if label else ""
+    line, = ax.plot(log["base"][:, 0], log["base"][:, 1], label=f"actual{suffix}")
+    ax.plot(log["planned_path"][:, 0], log["planned_path"][:, 1], "--o", ms=3, color=line.get_color(),
+            label=f"planned{suffix}")
+    draw_box(ax, log["obstacle_true"], size, color=line.get_color(), alpha=0.35)
+    ax.set(xlabel="x [m]", ylabel="y [m]")
+    ax.axis("equal")
+    ax.legend(fontsize=8)
+
+
+def table(summary):
+    lines = ["| metric | " + " | ".join(n for n, _, _ in SCENARIOS) + " |", "|---|" + "---|" * len(SCENARIOS)]
+    lines.append("| successes | " + " | ".join(f"{summary[n]['successes']}/{summary[n]['trials']}"
+                                               for n, _, _ in SCENARIOS) + " |")
+    for key, digits in (("peak_mb_error_mm", 2), ("rms_mb_error_mm", 2), ("peak_ee_force_n", 1),
+                        ("peak_ee_torque_nm", 2), ("min_obstacle_clearance_m", 3), ("door_angle_rad", 3),
+                        ("oscillation_force_pp_n", 2), ("oscillation_torque_pp_nm", 3)):
+        cells = []
+        for name, _, _ in SCENARIOS:
+            cell = common.fmt(summary[name][key], digits)
+            if name in PAPER and key in PAPER[name]:
+                cell += f" (paper {common.fmt(PAPER[name][key], digits)})"
+            cells.append(cell)
+        lines.append(f"| {key} | " + " | ".join(cells) + " |")
+    lines.append(f"\nfixed / variable peak force (scenario 1): {summary['fixed_to_variable_peak_force_ratio']:.2f}; "
+                 "paper bounds: peak force < 30 N, torque < 0.6 N m, D-E oscillation < 5 N and < 0.2 N m")
+    return f"Table 5 ({summary['trials_per_scenario']} trials per scenario, mean ± std)\n\n" + "\n".join(lines)
