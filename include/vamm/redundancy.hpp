@@ -115,8 +115,13 @@ class TaskStack {
 
     const Residual residual = task_velocity - jacobian.lazyProduct(velocity_);
     const Inverse projected_pinv = null_projector_.lazyProduct(pinv);  // N_{k-1} A_k^+
-    contributions_.col(levels_) = projected_pinv.lazyProduct(residual);
-    velocity_ += contributions_.col(levels_);
+    const Velocity contribution = projected_pinv.lazyProduct(residual);
+    // Finite but huge inputs (|J| ~ 1e300) overflow the Gram matrix into Inf and then NaN: refuse them
+    // before any state changes, so that no garbage command ever leaves the stack.
+    if (!contribution.allFinite() || !projected_pinv.allFinite() || !projected.allFinite())
+      return Status::NumericalFailure;
+    contributions_.col(levels_) = contribution;
+    velocity_ += contribution;
     null_projector_ -= projected_pinv.lazyProduct(projected);
     reports_[levels_] = LevelReport<Scalar>{outcome.sigma_min, outcome.damping, Scalar(1)};
     ++levels_;
@@ -263,6 +268,10 @@ class PrioritizedResolution {
                const Eigen::MatrixBase<DerivedXb>& base_velocity) noexcept {
     result_.velocity.setZero();
     if (!validation_) return Status::InvalidConfiguration;
+    // All inputs first, so that a NaN is reported as such even when the EE level would fail anyway.
+    if (!jacobian.allFinite() || !base_jacobian.allFinite() || !ee_velocity.allFinite() ||
+        !base_velocity.allFinite())
+      return Status::NonFiniteInput;
     stack_.clear();
     Status status = stack_.push(jacobian, ee_velocity, config_.ee_damping);
     if (ok(status)) status = stack_.push(base_jacobian, base_velocity, config_.base_damping);
