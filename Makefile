@@ -8,6 +8,9 @@ JOBS ?= $(shell nproc)
 BUILD ?= build/release
 ASAN_BUILD ?= build/asan
 PREFIX ?= $(CURDIR)/build/install
+# The Python side is tested as users get it: the wheel, pip-installed into this virtual environment.
+VENV ?= build/venv
+VENV_PYTHON := $(CURDIR)/$(VENV)/bin/python
 WERROR := $(if $(CI),ON,OFF)
 
 APT_PACKAGES := build-essential cmake ninja-build libeigen3-dev catch2 liburdfdom-dev libmujoco-dev \
@@ -16,7 +19,7 @@ APT_PACKAGES := build-essential cmake ninja-build libeigen3-dev catch2 liburdfdo
                 clang libclang-rt-14-dev
 SUDO := $(if $(filter 0,$(shell id -u)),,sudo)
 
-.PHONY: all deps build test test-cpp test-asan test-firmware test-aarch64 test-python test-consumer test-wheel test-fuzz demo format clean
+.PHONY: all deps build wheel test test-cpp test-asan test-firmware test-aarch64 test-python test-consumer test-wheel test-fuzz demo format clean
 
 all: build
 
@@ -30,17 +33,17 @@ deps:
 	  $(PYTHON) -m pip install -q --disable-pip-version-check -r tests/requirements.txt
 	fi
 
+# The C++ tree (tests, examples, benchmarks, harness); the Python module is built once, by the wheel.
 build: deps
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DVAMM_WERROR=$(WERROR) \
-	  -DCMAKE_INSTALL_PREFIX=$(PREFIX) -DPython_EXECUTABLE=$$(command -v $(PYTHON)) \
-	  -Dpybind11_DIR=$$($(PYTHON) -m pybind11 --cmakedir)
+	  -DCMAKE_INSTALL_PREFIX=$(PREFIX) -DVAMM_BUILD_PYTHON=OFF
 	cmake --build $(BUILD) -j $(JOBS)
 
 test-cpp: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-test-python: build
-	PYTHONPATH=$(CURDIR)/$(BUILD)/python VAMM_BUILD_DIR=$(CURDIR)/$(BUILD) $(PYTHON) -m pytest -q tests/python
+test-python: wheel
+	$(VENV_PYTHON) -m pytest -q tests/python
 
 # The C++ suite again under AddressSanitizer + UndefinedBehaviorSanitizer.
 test-asan: deps
@@ -56,19 +59,23 @@ test-consumer: build
 	cmake --build build/consumer
 	ctest --test-dir build/consumer --output-on-failure
 
-# `pip install .` into a fresh virtual environment, imported from another directory.
-test-wheel: deps
-	rm -rf build/venv && $(PYTHON) -m venv build/venv
-	build/venv/bin/python -m pip install -q --disable-pip-version-check .
-	cd /tmp && $(CURDIR)/build/venv/bin/python -c "import vamm; print('wheel: vamm', vamm.__version__)"
+# `pip install .` into a virtual environment (fresh in a fresh clone), imported from another directory.
+# Without build isolation the wheel's CMake build directory is reused, so a second run is incremental.
+wheel: deps
+	[ -x $(VENV_PYTHON) ] || $(PYTHON) -m venv $(VENV)
+	$(VENV_PYTHON) -m pip install -q --disable-pip-version-check -r tests/requirements.txt
+	$(VENV_PYTHON) -m pip install -q --disable-pip-version-check --no-build-isolation .
+	cd /tmp && $(VENV_PYTHON) -c "import vamm; print('wheel: vamm', vamm.__version__, 'from', vamm.__file__)"
+
+test-wheel: wheel
 
 test:
 	@start=$$(date +%s)
 	$(MAKE) --no-print-directory test-cpp test-python test-consumer test-firmware test-asan test-aarch64 test-wheel test-fuzz
 	echo "make test: all passed in $$(( $$(date +%s) - start )) s"
 
-demo: build
-	PYTHONPATH=$(CURDIR)/$(BUILD)/python $(PYTHON) examples/demo.py --build-dir $(BUILD)
+demo: wheel
+	$(VENV_PYTHON) examples/demo.py
 
 format:
 	clang-format -i $$(git ls-files '*.hpp' '*.cpp' '*.h')
@@ -98,13 +105,13 @@ test-aarch64: deps
 BENCH_RESULTS ?= benchmarks/results
 BENCH_ARGS ?= --benchmark_repetitions=5 --benchmark_min_time=0.2 --benchmark_report_aggregates_only=true
 .PHONY: bench
-bench: build
+bench: build wheel
 	cmake --build $(BUILD) --target vamm_benchmarks vamm_benchmarks_native vamm_sim_closed_loop -j $(JOBS)
 	mkdir -p $(BENCH_RESULTS)
 	$(BUILD)/benchmarks/vamm_benchmarks $(BENCH_ARGS) --benchmark_out=$(BENCH_RESULTS)/vamm_benchmarks.json --benchmark_out_format=json
 	$(BUILD)/benchmarks/vamm_benchmarks_native $(BENCH_ARGS) --benchmark_out=$(BENCH_RESULTS)/vamm_benchmarks_native.json --benchmark_out_format=json
 	$(BUILD)/benchmarks/vamm_sim_closed_loop --seconds=10 --out=$(BENCH_RESULTS)/door_trial.json
-	PYTHONPATH=$(CURDIR)/$(BUILD)/python $(PYTHON) benchmarks/bench_python.py --out $(BENCH_RESULTS)/python.json
+	$(VENV_PYTHON) benchmarks/bench_python.py --out $(BENCH_RESULTS)/python.json
 	$(PYTHON) benchmarks/performance_table.py $(BENCH_RESULTS)
 
 # libFuzzer targets (tests/fuzz) under ASan + UBSan: replay the committed seed corpus, then fuzz each

@@ -12,7 +12,6 @@ HERE = pathlib.Path(__file__).resolve().parent
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--build-dir", default="build/release")
     parser.add_argument("--out", default="build/demo")
     args = parser.parse_args()
 
