@@ -25,7 +25,8 @@ SCENARIOS = [("scenario1", 0, "variable"), ("scenario2", 1, "variable"), ("scena
              ("scenario1_fixed", 0, "fixed")]
 METRICS = ["peak_mb_error_mm", "rms_mb_error_mm", "peak_ee_force_n", "peak_ee_torque_nm",
            "min_obstacle_clearance_m", "door_angle_rad", "oscillation_force_pp_n", "oscillation_torque_pp_nm",
-           "peak_ee_force_estimated_n", "duration_s"]
+           "peak_ee_force_estimated_n", "peak_ee_force_whole_trial_n", "peak_ee_torque_whole_trial_nm",
+           "duration_s"]
 
 
 def layout(cfg, index, rng):
@@ -87,12 +88,14 @@ def trial(spec):
     observed = true_door.grasp_position(0.0, 0.0) + rng.normal(0.0, dc["perception_sigma_m"], 3)
     offset = observed - planned_door.grasp_position(0.0, 0.0)
     approach_duration = sequencer.nominal_duration(vamm.DoorPhase.APPROACH)
+    insert_duration = trajectory.insert_duration
+    tare_samples, tare = [], np.zeros(6)
     path_waypoints = np.asarray(sequencer.base_path.waypoints)
 
     dt = sim.control_period
     steps = int(round(dc["duration_limit_s"] / dt))
     names = [("t", 1), ("phase", 1), ("ee_ref", 3), ("ee", 3), ("base_ref", 3), ("base", 3), ("true", 6),
-             ("estimated", 6), ("door", 1), ("lever", 1), ("clearance", 1), ("stiffness", 6)]
+             ("estimated", 6), ("door", 1), ("lever", 1), ("clearance", 1), ("stiffness", 6), ("grasp_error", 2)]
     log = {k: np.zeros((steps, n)) for k, n in names}
     letters = "-ABCDE"
     approach_start = None
@@ -117,7 +120,17 @@ def trial(spec):
         twist[:3] += rate * offset
         base_ref, base_rate = np.asarray(sequencer.base_pose), np.asarray(sequencer.base_rate)
         rows = dc["base_rows"]
-        status = controller.step(m.q, m.estimated_wrench, ee_ref, sequencer.ee_orientation, twist,
+        # The joint-torque estimate carries a configuration-dependent bias (up to ~1 N m about the tool
+        # axis with the arm reaching for the handle) that would turn the tool by several degrees
+        # through the orientation admittance. Like a robot taring its force sensing before contact, the
+        # estimate is zeroed over the last 0.15 s at rest at the pre-grasp pose, nothing touching the tool.
+        tare_from = None if approach_start is None else approach_start + approach_duration - insert_duration - 0.15
+        if tare_from is not None and len(tare_samples) < 150 and sequencer.time >= tare_from:
+            tare_samples.append(np.asarray(m.estimated_wrench))
+            if len(tare_samples) == 150:
+                tare = np.mean(tare_samples, axis=0)
+        wrench = np.asarray(m.estimated_wrench) - tare
+        status = controller.step(m.q, wrench, ee_ref, sequencer.ee_orientation, twist,
                                  base_ref[rows], base_rate[rows], dt)
         if status != vamm.Status.OK:
             raise RuntimeError(f"door {spec['name']}: controller {status} at t = {m.time:.3f} s")
@@ -125,9 +138,10 @@ def trial(spec):
         log["phase"][k] = max(letters.find(phase.letter), 0)
         log["ee_ref"][k], log["ee"][k] = ee_ref, sim.tool_pose[0]
         log["base_ref"][k], log["base"][k] = base_ref, sim.base_pose
-        log["true"][k], log["estimated"][k] = m.true_wrench, m.estimated_wrench
+        log["true"][k], log["estimated"][k] = m.true_wrench, wrench
         log["door"][k], log["lever"][k] = sim.door_angle, sim.lever_angle
         log["clearance"][k] = sim.base_obstacle_clearance
+        log["grasp_error"][k] = sim.grasp_distance, sim.grasp_angle
         gains = controller.report.admittance_gains
         log["stiffness"][k] = np.concatenate([np.ravel(gains.translational.stiffness),
                                               np.ravel(gains.rotational.stiffness)])
@@ -141,6 +155,7 @@ def trial(spec):
     log["obstacle_true"] = true_box
     log["obstacle_mapped"] = mapped_box
     log["obstacle_size"] = np.array([size])
+    log["tare"] = tare
     result_metrics = metrics(log, cfg)
     finished = sequencer.phase == vamm.DoorPhase.DONE
     success = bool(finished and grasped and released
@@ -158,7 +173,7 @@ def oscillation(signal, t, cutoff_hz):
 
     if len(t) < 200:
         return float("nan")
-    fs = 1.0 / (t[1] - t[0])
+    fs = 1.0 / float(np.median(np.diff(t)))
     sos = sp.butter(2, cutoff_hz, btype="highpass", fs=fs, output="sos")
     high = sp.sosfiltfilt(sos, signal, axis=0)
     return float((high.max(axis=0) - high.min(axis=0)).max())
@@ -169,11 +184,18 @@ def metrics(log, cfg):
     mb = np.linalg.norm(log["base_ref"][:, :2] - log["base"][:, :2], axis=1) * 1e3
     de = log["phase"][:, 0] >= 4
     cutoff = cfg["door"]["oscillation_cutoff_hz"]
+    force = np.linalg.norm(log["true"][:, :3], axis=1)
+    torque = np.linalg.norm(log["true"][:, 3:], axis=1)
+    # Peaks of the door manipulation (D-E, lever and swing) as Table 5 reports them; the engagement of
+    # the simulated grasp weld in B-C is an impulsive snap of the harness, reported apart.
     return {
         "peak_mb_error_mm": float(mb.max()), "rms_mb_error_mm": float(np.sqrt((mb**2).mean())),
-        "peak_ee_force_n": float(np.linalg.norm(log["true"][:, :3], axis=1).max()),
-        "peak_ee_torque_nm": float(np.linalg.norm(log["true"][:, 3:], axis=1).max()),
-        "peak_ee_force_estimated_n": float(np.linalg.norm(log["estimated"][:, :3], axis=1).max()),
+        "peak_ee_force_n": float(force[de].max()) if de.any() else float("nan"),
+        "peak_ee_torque_nm": float(torque[de].max()) if de.any() else float("nan"),
+        "peak_ee_force_whole_trial_n": float(force.max()),
+        "peak_ee_torque_whole_trial_nm": float(torque.max()),
+        "peak_ee_force_estimated_n": float(np.linalg.norm(log["estimated"][de, :3], axis=1).max()) if de.any()
+        else float("nan"),
         "min_obstacle_clearance_m": float(log["clearance"][:, 0].min()),
         "door_angle_rad": float(log["door"][:, 0].max()),
         "oscillation_force_pp_n": oscillation(log["estimated"][de, :3], t[de], cutoff),

@@ -104,7 +104,7 @@ def errors(estimate, reference, prefix=""):
 
 
 def metrics(log):
-    skip = int(0.5 / (log["t"][1, 0] - log["t"][0, 0]))  # the filter's start-up from rest
+    skip = int(np.searchsorted(log["t"][:, 0], 0.5))  # the filter's start-up from rest
     sl = slice(skip, None)
     result = errors(log["estimated"][sl], log["sensor"][sl])
     result.update(errors(log["estimated"][sl], log["true"][sl], "vs_true_"))

@@ -116,7 +116,7 @@ def trial(spec):
 def metrics(log, hand, variant):
     t = log["t"][:, 0]
     contact = (t >= hand["start"]) & (t < hand["release"])
-    dt = t[1] - t[0]
+    dt = float(np.median(np.diff(t)))
     if variant == "translational":
         force = np.linalg.norm(log["applied"][contact, :3], axis=1)
         power = np.einsum("ij,ij->i", log["applied"][contact, :3], log["velocity"][contact, :3])

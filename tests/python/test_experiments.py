@@ -1,0 +1,128 @@
+"""The Sec. 4 experiments at reduced length and trial count: schema of every JSON file, the orderings
+the paper claims, determinism across executors (a process pool and a Dask LocalCluster)."""
+
+import concurrent.futures
+import json
+
+import numpy as np
+import pytest
+
+import distributed
+
+import vamm.experiments as experiments
+import vamm.sim  # noqa: F401 - the experiments need the harness
+
+PAIR = (list, tuple)
+
+
+def is_pair(value):
+    return isinstance(value, PAIR) and len(value) == 2 and all(np.isfinite(value))
+
+
+def is_xyz(value):
+    return isinstance(value, PAIR) and len(value) == 3 and all(np.isfinite(value))
+
+
+@pytest.fixture(scope="module")
+def hand_guiding(tmp_path_factory):
+    out = tmp_path_factory.mktemp("hand_guiding")
+    return out, experiments.run("hand-guiding", out, trials=2, seed=5, jobs=2, duration_s=7.0, progress=False)
+
+
+def test_hand_guiding_schema_and_orderings(hand_guiding):
+    out, summary = hand_guiding
+    on_disk = json.loads((out / "hand_guiding.json").read_text())
+    assert on_disk["trials"] == 2
+    for law in ("fixed", "energy_tank", "variable"):
+        for key in ("peak_force_n", "rms_force_n", "ee_compliance_mm", "energy_j"):
+            assert is_pair(on_disk[law][key]), (law, key)
+    fixed, tank, variable = (summary[law] for law in ("fixed", "energy_tank", "variable"))
+    # Table 4's ordering of peak force and operator work; the variable law at most half of fixed.
+    for key in ("peak_force_n", "energy_j"):
+        assert variable[key][0] < tank[key][0] < fixed[key][0], key
+    assert variable["peak_force_n"][0] <= 0.5 * fixed["peak_force_n"][0]
+    # The operator's work is the integral of f . p' over the contact: positive, the hand leads.
+    assert fixed["energy_j"][0] > 0.0
+    # Welch p-values are probabilities, and the rotational variant reports its own block.
+    for other in ("variable_vs_fixed", "variable_vs_energy_tank"):
+        assert 0.0 <= summary["welch_p"][other]["peak_force_n"] <= 1.0
+    rot = summary["rotational"]
+    assert rot["variable"]["peak_torque_nm"][0] < rot["fixed"]["peak_torque_nm"][0]
+    assert rot["variable"]["ee_compliance_deg"][0] > 0.0
+    assert sorted(p.name for p in out.glob("fig*.png")) == sorted(
+        ["fig9_hand_guiding_force_position.png", "fig10_hand_guiding_parameters.png",
+         "fig11_hand_guiding_translational.png", "fig11r_hand_guiding_rotational.png"])
+    assert len(list((out / "logs" / "hand_guiding").glob("*.npz"))) == 2 * 3 * 2
+
+
+def test_hand_guiding_compliance_from_the_log_matches_the_summary(hand_guiding):
+    out, summary = hand_guiding
+    log = np.load(out / "logs" / "hand_guiding" / "translational_fixed_trial0.npz")
+    # Independent check of the work: the hand's force against the tool displacement (f . dp summed).
+    t = log["t"][:, 0]
+    force, position = log["applied"][:, :3], log["position"]
+    work = np.sum(np.einsum("ij,ij->i", 0.5 * (force[1:] + force[:-1]), np.diff(position, axis=0)))
+    assert work == pytest.approx(summary["fixed"]["energy_j"][0], rel=0.35)
+    assert t[-1] > 6.9
+
+
+def test_tracking_schema_and_table1_targets(tmp_path):
+    summary = experiments.run("tracking", tmp_path, trials=1, seed=2, jobs=2, duration_s=12.0, progress=False)
+    on_disk = json.loads((tmp_path / "tracking.json").read_text())
+    for scenario in ("scenario1", "scenario2"):
+        for key in ("ee_max_mm", "ee_rms_mm", "mb_max_mm", "mb_rms_mm"):
+            assert len(on_disk[scenario][key]) == 2 and all(np.isfinite(on_disk[scenario][key]))
+        assert on_disk[scenario]["command_within_limits"]
+    s1, s2, paper = summary["scenario1"], summary["scenario2"], summary["paper"]["scenario1"]
+    assert all(np.less(s1["ee_max_mm"], paper["ee_max_mm"]))
+    assert all(np.less(s1["mb_max_mm"], paper["mb_max_mm"]))
+    assert max(s2["ee_max_mm"]) < 0.7
+    assert max(s2["mb_max_mm"]) > 10.0  # the base yields by centimetres so that the EE keeps its path
+
+
+def test_estimation_schema_and_errors(tmp_path):
+    summary = experiments.run("estimation", tmp_path, trials=2, seed=3, jobs=2, duration_s=12.0, progress=False)
+    on_disk = json.loads((tmp_path / "estimation.json").read_text())
+    for key in ("force_max_error_n", "force_rms_error_n", "torque_max_error_nm", "torque_rms_error_nm"):
+        assert is_xyz(on_disk[key]), key
+    # The pushes reach several newtons, so the errors are measured against a real signal.
+    assert min(summary["sensor_force_peak_n"]) > 3.0
+    assert all(np.less_equal(summary["force_max_error_n"], [5.33, 5.16, 2.41]))
+    assert all(np.less_equal(summary["force_rms_error_n"], [1.57, 1.79, 0.92]))
+    # RMS never exceeds the maximum of the same error.
+    assert all(np.less_equal(summary["force_rms_error_n"], summary["force_max_error_n"]))
+
+
+def test_door_one_trial_per_scenario(tmp_path):
+    summary = experiments.run("door", tmp_path, trials=1, seed=4, jobs=2, progress=False)
+    on_disk = json.loads((tmp_path / "door.json").read_text())
+    assert on_disk["trials_per_scenario"] == 1
+    for name in ("scenario1", "scenario2", "scenario3", "scenario1_fixed"):
+        block = on_disk[name]
+        assert 0.0 <= block["success_rate"] <= 1.0
+        for key in ("peak_mb_error_mm", "rms_mb_error_mm", "peak_ee_force_n", "peak_ee_torque_nm",
+                    "min_obstacle_clearance_m", "door_angle_rad"):
+            assert is_pair(block[key]), (name, key)
+        assert block["success_rate"] == 1.0, (name, block["failures"])
+        assert block["min_obstacle_clearance_m"][0] > 0.0
+        assert block["door_angle_rad"][0] >= np.radians(30.0)
+    assert summary["fixed_to_variable_peak_force_ratio"] >= 1.3
+    for fig in ("fig13_door_base.png", "fig14_door_ee.png", "fig15_door_scenarios.png"):
+        assert (tmp_path / fig).stat().st_size > 10_000
+
+
+def short_tracking(executor, tmp_path):
+    return experiments.run("tracking", tmp_path, trials=1, seed=9, executor=executor, duration_s=1.0,
+                           progress=False)
+
+
+def test_same_seed_same_results_whatever_the_executor(tmp_path):
+    with concurrent.futures.ProcessPoolExecutor(max_workers=2) as pool:
+        pooled = short_tracking(pool, tmp_path / "pool")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        dask = short_tracking(client.get_executor(), tmp_path / "dask")
+    serial = experiments.run("tracking", tmp_path / "serial", trials=1, seed=9, jobs=1, duration_s=1.0,
+                             progress=False)
+    assert pooled["scenario1"] == dask["scenario1"] == serial["scenario1"]
+    assert pooled["scenario2"] == dask["scenario2"]
