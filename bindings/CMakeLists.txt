@@ -5,12 +5,25 @@ find_package(Python 3.8 COMPONENTS Interpreter Development.Module REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 
 # One src/bind_<concept>.cpp per core header, each defining vamm::python::bind_<concept>(module);
-# bind_all.cpp, generated here, calls them in alphabetical order.
+# bind_all.cpp, generated here, calls them lowest layer first (a type must be registered before another
+# binding uses it in a signature or a default argument), then any others alphabetically.
+set(VAMM_BINDING_LAYERS quaternion admittance base chain mobile_manipulator redundancy estimation door controller sim)
 file(GLOB VAMM_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/bind_*.cpp)
-set(VAMM_BIND_DECLARATIONS "")
-set(VAMM_BIND_CALLS "")
+set(VAMM_BINDING_FUNCTIONS "")
+foreach(layer ${VAMM_BINDING_LAYERS})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/bind_${layer}.cpp)
+    list(APPEND VAMM_BINDING_FUNCTIONS bind_${layer})
+  endif()
+endforeach()
 foreach(source ${VAMM_BINDING_SOURCES})
   get_filename_component(function ${source} NAME_WE)
+  if(NOT function IN_LIST VAMM_BINDING_FUNCTIONS)
+    list(APPEND VAMM_BINDING_FUNCTIONS ${function})
+  endif()
+endforeach()
+set(VAMM_BIND_DECLARATIONS "")
+set(VAMM_BIND_CALLS "")
+foreach(function ${VAMM_BINDING_FUNCTIONS})
   string(APPEND VAMM_BIND_DECLARATIONS "void ${function}(pybind11::module_& m);\n")
   string(APPEND VAMM_BIND_CALLS "  ${function}(m);\n")
 endforeach()
