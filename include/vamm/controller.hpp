@@ -59,6 +59,17 @@ Eigen::Matrix<typename DerivedD::Scalar, Rows_, 1> base_task_error(
   return error;
 }
 
+// The gain law's parameters by default: Table 2 for fixed gains (whose AdmittanceGains{} are unit
+// gains), the law's own defaults (the paper's presets) otherwise.
+template <typename GainLaw_>
+typename GainLaw_::Parameters default_gain_parameters(const GainLaw_*) noexcept {
+  return typename GainLaw_::Parameters{};
+}
+template <typename Scalar_>
+AdmittanceGains<Scalar_> default_gain_parameters(const FixedGains<Scalar_>*) noexcept {
+  return paper_nominal_gains<Scalar_>();
+}
+
 template <typename Scalar_, typename GainLaw_, int BaseRows_>
 struct ControllerConfig {
   using Scalar = Scalar_;
@@ -69,7 +80,7 @@ struct ControllerConfig {
   BaseTaskRows<BaseRows_> base_rows = leading_base_rows<BaseRows_>();
   AdaptiveDamping<Scalar> ee_damping = default_ee_damping<Scalar>();
   AdaptiveDamping<Scalar> base_damping = default_base_damping<Scalar>();
-  typename GainLaw_::Parameters admittance{};
+  typename GainLaw_::Parameters admittance = default_gain_parameters(static_cast<const GainLaw_*>(nullptr));
 
   Validation validate() const noexcept {
     for (int i = 0; i < 6; ++i)

@@ -1,0 +1,309 @@
+// Every Eigen assertion, including the one behind EIGEN_RUNTIME_NO_MALLOC, is counted (also in Release,
+// where eigen_assert is otherwise compiled out), so a heap allocation inside step() is caught.
+#include <atomic>
+namespace {
+std::atomic<int> eigen_assertion_failures{0};
+}
+#define EIGEN_RUNTIME_NO_MALLOC
+#define eigen_assert(x) ((x) ? (void)0 : (void)eigen_assertion_failures.fetch_add(1))
+
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+
+#include "vamm/base.hpp"
+#include "vamm/controller.hpp"
+#include "vamm/gains.hpp"
+#include "vamm/gen3.hpp"
+#include "vamm/mobile_manipulator.hpp"
+
+namespace {
+
+using Gen3 = vamm::Chain<double, 7>;
+using MecanumWmm = vamm::MobileManipulator<vamm::MecanumBased, Gen3>;
+using FixedController = vamm::Controller<MecanumWmm, vamm::FixedGains<double>, 2>;
+using Vector10 = Eigen::Matrix<double, 10, 1>;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+
+MecanumWmm mecanum_wmm() {
+  return MecanumWmm(vamm::MecanumBased(0.0759, 0.319, 0.2755), vamm::gen3_chain<double>(),
+                    vamm::mount_from_xyz_yaw(0.1, 0.0, 0.3, 0.0), 15.0);
+}
+
+Vector10 q0() {
+  Vector10 q;
+  q << 0.2, -0.1, 0.3, vamm::gen3_q0<double>();
+  return q;
+}
+
+template <typename Model_>
+vamm::Pose<double> ee_pose_at(Model_ model, const Eigen::VectorXd& q) {
+  REQUIRE(model.update(q) == vamm::Status::Ok);
+  return {model.ee_pose().translation(), Eigen::Quaterniond(model.ee_pose().linear())};
+}
+
+// The reference pseudo-inverse (never used by the library's hot path).
+Eigen::MatrixXd reference_pinv(const Eigen::MatrixXd& a) {
+  return a.completeOrthogonalDecomposition().pseudoInverse();
+}
+
+// A one-wheel cart on a rail along world x (a user-defined base model): q_b' = [0.1 u, 0, 0].
+struct RailCart {
+  using Scalar = double;
+  static constexpr int kCoordinates = 3;
+  static constexpr int kInputs = 1;
+  vamm::Validation validate() const noexcept { return {}; }
+  bool valid() const noexcept { return true; }
+  template <typename D>
+  Eigen::Matrix<double, 3, 1> G(const Eigen::MatrixBase<D>&) const noexcept {
+    return Eigen::Vector3d(0.1, 0.0, 0.0);
+  }
+  template <typename D, typename E>
+  Eigen::Matrix<double, 1, 1> inputs_from_rates(const Eigen::MatrixBase<D>&,
+                                                const Eigen::MatrixBase<E>& rates) const noexcept {
+    return Eigen::Matrix<double, 1, 1>(rates(0) / 0.1);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("at rest on its references the controller commands nothing") {
+  FixedController controller(mecanum_wmm(), FixedController::Config{});
+  const vamm::Pose<double> x_e = ee_pose_at(mecanum_wmm(), q0());
+  controller.reset(x_e);
+  REQUIRE(controller.step(q0(), vamm::Wrenchd::Zero(), x_e, vamm::Twistd::Zero(), q0().head<2>(),
+                          Eigen::Vector2d::Zero(), 1e-3) == vamm::Status::Ok);
+  CHECK(controller.command().norm() < 1e-12);
+  CHECK(controller.report().ee_error.norm() < 1e-12);
+}
+
+TEST_CASE("one cycle equals eq. 9 followed by eq. 6, built here from reference pseudo-inverses") {
+  FixedController controller(mecanum_wmm(), FixedController::Config{});
+  const vamm::Pose<double> start = ee_pose_at(mecanum_wmm(), q0());
+  controller.reset(start);
+  // References a little off the current state, with rates.
+  vamm::Pose<double> reference = start;
+  reference.position += Eigen::Vector3d(0.004, -0.002, 0.003);
+  reference.orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d(1, 2, 3).normalized())) * start.orientation;
+  Vector6 reference_twist;
+  reference_twist << 0.02, 0.01, -0.01, 0.03, 0.0, -0.02;
+  const Eigen::Vector2d base_reference = q0().head<2>() + Eigen::Vector2d(0.003, 0.001);
+  const Eigen::Vector2d base_rate(0.01, -0.02);
+  REQUIRE(controller.step(q0(), vamm::Wrenchd::Zero(), reference, reference_twist, base_reference, base_rate,
+                          1e-3) == vamm::Status::Ok);
+
+  // Eq. 9 with e_O the vector part of q_d q^-1 (short way), K_e = 40; base PD with K_b = 20.
+  Eigen::Quaterniond delta = reference.orientation * start.orientation.inverse();
+  if (delta.w() < 0) delta.coeffs() *= -1;
+  Vector6 x_e;
+  x_e << reference_twist.head<3>() + 40.0 * (reference.position - start.position),
+      reference_twist.tail<3>() + 40.0 * delta.vec();
+  const Eigen::Vector2d x_b = base_rate + 20.0 * (base_reference - q0().head<2>());
+
+  MecanumWmm model = mecanum_wmm();
+  REQUIRE(model.update(q0()) == vamm::Status::Ok);
+  const Eigen::MatrixXd j = model.ee_jacobian();
+  const Eigen::MatrixXd jb = model.base_task_jacobian(vamm::kBasePositionTask);
+  const Eigen::MatrixXd j_pinv = reference_pinv(j);
+  const Eigen::MatrixXd n = Eigen::MatrixXd::Identity(11, 11) - j_pinv * j;
+  const Eigen::VectorXd expected = j_pinv * x_e + reference_pinv(jb * n) * (x_b - jb * j_pinv * x_e);
+
+  CHECK((controller.report().ee_task_velocity - x_e).norm() < 1e-12);
+  CHECK((controller.report().base_task_velocity - x_b).norm() < 1e-12);
+  CHECK(controller.report().resolution.ee.damping == 0.0);
+  CHECK(controller.report().resolution.base.damping == 0.0);
+  CHECK((controller.command() - expected).norm() < 1e-9 * expected.norm());
+}
+
+TEST_CASE("the default admittance parameters are the paper's presets") {
+  CHECK(FixedController::Config{}.admittance.translational.stiffness.x() == 1600.0);
+  CHECK(vamm::ControllerConfig<double, vamm::VariableGains<double>, 2>{}
+            .admittance.nominal.translational.damping.x() == 800.0);
+}
+
+TEST_CASE("a push along +x moves the EE along +x to the admittance's static deflection f / K") {
+  FixedController::Config config;
+  FixedController controller(mecanum_wmm(), config);
+  Vector10 q = q0();
+  const vamm::Pose<double> start = ee_pose_at(mecanum_wmm(), q);
+  controller.reset(start);
+  vamm::Wrenchd push = vamm::Wrenchd::Zero();
+  push(0) = 16.0;  // N, on the robot at the tool point
+  const double dt = 1e-3;
+  for (int k = 0; k < 10000; ++k) {
+    REQUIRE(controller.step(q, push, start, vamm::Twistd::Zero(), q0().head<2>(), Eigen::Vector2d::Zero(),
+                            dt) == vamm::Status::Ok);
+    q += dt * controller.model().coordinate_rates(controller.command());
+  }
+  const vamm::Pose<double> end = ee_pose_at(mecanum_wmm(), q);
+  const double stiffness = config.admittance.translational.stiffness.x();  // Table 2: 1600 N/m
+  CHECK(end.position.x() - start.position.x() == Approx(16.0 / stiffness).epsilon(0.01));
+  CHECK(std::abs(end.position.y() - start.position.y()) < 1e-5);
+  CHECK(std::abs(end.position.z() - start.position.z()) < 1e-5);
+  CHECK((q.head<2>() - q0().head<2>()).norm() < 1e-5);  // the base held its reference
+}
+
+TEST_CASE("the controller is generic over base models, including a user type, and over gain laws") {
+  const auto arm = vamm::gen3_chain<double>();
+  Vector10 q = q0();
+  vamm::Wrenchd push = vamm::Wrenchd::Zero();
+  push(1) = 10.0;
+
+  SECTION("differential drive (9 inputs): base y cannot be commanded, the EE task still is met") {
+    using Wmm = vamm::MobileManipulator<vamm::DifferentialDriveBased, Gen3>;
+    using C = vamm::Controller<Wmm, vamm::VariableGains<double>, 2>;
+    STATIC_REQUIRE(C::kInputs == 9);
+    const Wmm wmm(vamm::DifferentialDriveBased(0.08, 0.25), arm);
+    C controller(wmm, C::Config{});
+    const vamm::Pose<double> x_e = ee_pose_at(wmm, q);
+    controller.reset(x_e);
+    vamm::Twistd twist = vamm::Twistd::Zero();
+    twist(0) = 0.05;
+    REQUIRE(controller.step(q, push, x_e, twist, q.head<2>() + Eigen::Vector2d(0, 0.01),
+                            Eigen::Vector2d(0, 0.05), 1e-3) == vamm::Status::Ok);
+    Wmm model = wmm;
+    REQUIRE(model.update(q) == vamm::Status::Ok);
+    CHECK((model.ee_jacobian() * controller.command() - controller.report().ee_task_velocity).norm() < 1e-9);
+    CHECK(controller.report().resolution.base.damping > 0.0);  // J_b N is rank 1: eq. 5 damps
+    // The variable law reacted to the push: stiffness below Table 2's (eq. 14).
+    CHECK(controller.report().admittance_gains.translational.stiffness.y() < 1600.0);
+    CHECK(controller.report().admittance_gains.translational.stiffness.y() ==
+          controller.admittance().gains().translational.stiffness.y());
+  }
+  SECTION("omni base with the base pose (x, y, theta) held, energy-tank gains") {
+    using Wmm = vamm::MobileManipulator<vamm::OmniBased, Gen3>;
+    using C = vamm::Controller<Wmm, vamm::EnergyTankGains<double>, 3>;
+    const Wmm wmm(vamm::OmniBased{}, arm);
+    C controller(wmm, C::Config{});
+    const vamm::Pose<double> x_e = ee_pose_at(wmm, q);
+    controller.reset(x_e);
+    REQUIRE(controller.step(q, push, x_e, vamm::Twistd::Zero(), q.head<3>(), Eigen::Vector3d::Zero(), 1e-3) ==
+            vamm::Status::Ok);
+    Wmm model = wmm;
+    REQUIRE(model.update(q) == vamm::Status::Ok);
+    const Eigen::Matrix<double, 3, 10> jb = model.base_task_jacobian(vamm::kBasePoseTask);
+    CHECK((model.ee_jacobian() * controller.command() - controller.report().ee_task_velocity).norm() < 1e-9);
+    CHECK((jb * controller.command() - controller.report().base_task_velocity).norm() < 1e-9);
+    CHECK(controller.report().ee_task_velocity(1) > 0.0);  // yields along the push
+  }
+  SECTION("a user-defined rail cart, with a one-row base task (x)") {
+    using Wmm = vamm::MobileManipulator<RailCart, Gen3>;
+    using C = vamm::Controller<Wmm, vamm::FixedGains<double>, 1>;
+    STATIC_REQUIRE(C::kInputs == 8);
+    const Wmm wmm(RailCart{}, arm);
+    C::Config config;
+    config.base_damping = {0.0, 0.0};  // undamped, so that the base task is met exactly
+    C controller(wmm, config);
+    const vamm::Pose<double> x_e = ee_pose_at(wmm, q);
+    controller.reset(x_e);
+    REQUIRE(controller.step(q, vamm::Wrenchd::Zero(), x_e, vamm::Twistd::Zero(),
+                            Eigen::Matrix<double, 1, 1>(q(0) + 0.01), Eigen::Matrix<double, 1, 1>::Zero(),
+                            1e-3) == vamm::Status::Ok);
+    // The cart moves along the rail at K_b * 0.01 = 0.2 m/s (2 wheel rad/s), the arm compensates.
+    CHECK(controller.command()(0) == Approx(2.0).epsilon(1e-9));
+    Wmm model = wmm;
+    REQUIRE(model.update(q) == vamm::Status::Ok);
+    CHECK((model.ee_jacobian() * controller.command()).norm() < 1e-9);
+  }
+}
+
+TEST_CASE("a heading error is taken the short way round") {
+  const double pi = 3.14159265358979323846;
+  const Eigen::Vector3d desired(0.0, 0.0, pi - 0.1), actual(0.0, 0.0, -pi + 0.1);
+  CHECK(vamm::base_task_error(vamm::kBasePoseTask, desired, actual)(2) == Approx(-0.2));
+  // x and y are never wrapped.
+  CHECK(vamm::base_task_error(vamm::kBasePositionTask, Eigen::Vector2d(7.0, 0.0),
+                              Eigen::Vector2d(0.0, 0.0))(0) == 7.0);
+}
+
+TEST_CASE("bad input: error status, zero command, the admittance state untouched") {
+  FixedController controller(mecanum_wmm(), FixedController::Config{});
+  FixedController twin(mecanum_wmm(), FixedController::Config{});
+  const vamm::Pose<double> x_e = ee_pose_at(mecanum_wmm(), q0());
+  controller.reset(x_e);
+  twin.reset(x_e);
+  vamm::Wrenchd push = vamm::Wrenchd::Zero();
+  push(2) = 5.0;
+  const Eigen::Vector2d base = q0().head<2>(), rate = Eigen::Vector2d::Zero();
+  REQUIRE(controller.step(q0(), push, x_e, vamm::Twistd::Zero(), base, rate, 1e-3) == vamm::Status::Ok);
+  REQUIRE(twin.step(q0(), push, x_e, vamm::Twistd::Zero(), base, rate, 1e-3) == vamm::Status::Ok);
+
+  vamm::Wrenchd bad = push;
+  bad(4) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(controller.step(q0(), bad, x_e, vamm::Twistd::Zero(), base, rate, 1e-3) ==
+        vamm::Status::NonFiniteInput);
+  CHECK(controller.command().isZero(0.0));
+  Vector10 bad_q = q0();
+  bad_q(5) = std::numeric_limits<double>::infinity();
+  CHECK(controller.step(bad_q, push, x_e, vamm::Twistd::Zero(), base, rate, 1e-3) ==
+        vamm::Status::NonFiniteInput);
+  CHECK(controller.step(q0(), push, x_e, vamm::Twistd::Zero(), Eigen::Vector2d(std::nan(""), 0.0), rate,
+                        1e-3) == vamm::Status::NonFiniteInput);
+  CHECK(controller.step(q0(), push, x_e, vamm::Twistd::Zero(), base, rate, 0.0) ==
+        vamm::Status::InvalidTimeStep);
+  CHECK(controller.command().isZero(0.0));
+
+  // The next good cycle is the one the twin, which never saw the bad input, computes.
+  REQUIRE(controller.step(q0(), push, x_e, vamm::Twistd::Zero(), base, rate, 1e-3) == vamm::Status::Ok);
+  REQUIRE(twin.step(q0(), push, x_e, vamm::Twistd::Zero(), base, rate, 1e-3) == vamm::Status::Ok);
+  CHECK((controller.command() - twin.command()).norm() == 0.0);
+}
+
+TEST_CASE("the controller configuration is validated at construction, naming the field") {
+  FixedController::Config config;
+  config.ee_tracking_gain(3) = -1.0;
+  CHECK_THROWS_WITH(FixedController(mecanum_wmm(), config),
+                    "vamm: ee_tracking_gain = -1: must be finite and > 0");
+  config = FixedController::Config{};
+  config.base_rows.rows[1] = 4;
+  CHECK_THROWS_WITH(FixedController(mecanum_wmm(), config),
+                    "vamm: base_rows = 4: must index q_b = [x, y, theta] (0, 1 or 2)");
+  config = FixedController::Config{};
+  config.base_damping.threshold = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(FixedController(mecanum_wmm(), config), Catch::Contains("base_damping.threshold"));
+  config = FixedController::Config{};
+  config.admittance.translational.mass(0) = 0.0;
+  CHECK_THROWS_AS(FixedController(mecanum_wmm(), config), vamm::Error);
+}
+
+TEST_CASE("step() allocates nothing for a fixed-size model") {
+  using C = vamm::Controller<MecanumWmm, vamm::VariableGains<double>, 2>;
+  C controller(mecanum_wmm(), C::Config{});
+  const vamm::Pose<double> x_e = ee_pose_at(mecanum_wmm(), q0());
+  controller.reset(x_e);
+  vamm::Wrenchd push = vamm::Wrenchd::Zero();
+  push(0) = 8.0;
+  const Vector10 q = q0();
+  const Eigen::Vector2d base = q.head<2>() + Eigen::Vector2d(0.01, 0.0), rate(0.01, 0.0);
+  const int before = eigen_assertion_failures.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  const vamm::Status status = controller.step(q, push, x_e, vamm::Twistd::Zero(), base, rate, 1e-3);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(status == vamm::Status::Ok);
+  CHECK(eigen_assertion_failures.load() == before);
+}
+
+TEST_CASE("float instantiates and agrees with double") {
+  using WmmF = vamm::MobileManipulator<vamm::MecanumBase<float>, vamm::Chain<float, 7>>;
+  using CF = vamm::Controller<WmmF, vamm::FixedGains<float>, 2>;
+  const WmmF wmm_f(vamm::MecanumBase<float>(0.0759f, 0.319f, 0.2755f), vamm::gen3_chain<float>(),
+                   vamm::mount_from_xyz_yaw(0.1f, 0.0f, 0.3f, 0.0f), 15.0f);
+  CF controller_f(wmm_f, CF::Config{});
+  FixedController controller(mecanum_wmm(), FixedController::Config{});
+  const vamm::Pose<double> x_e = ee_pose_at(mecanum_wmm(), q0());
+  controller.reset(x_e);
+  vamm::Pose<double> reference = x_e;
+  reference.position.x() += 0.002;
+  const vamm::Pose<float> reference_f{reference.position.cast<float>(), reference.orientation.cast<float>()};
+  controller_f.reset(reference_f);
+  REQUIRE(controller.step(q0(), vamm::Wrenchd::Zero(), reference, vamm::Twistd::Zero(), q0().head<2>(),
+                          Eigen::Vector2d::Zero(), 1e-3) == vamm::Status::Ok);
+  REQUIRE(controller_f.step(q0().cast<float>(), vamm::Wrench<float>::Zero(), reference_f,
+                            vamm::Twist<float>::Zero(), Eigen::Vector2f(q0().head<2>().cast<float>()),
+                            Eigen::Vector2f::Zero(), 1e-3f) == vamm::Status::Ok);
+  CHECK((controller_f.command().cast<double>() - controller.command()).norm() <
+        2e-3 * controller.command().norm());
+}
