@@ -24,7 +24,18 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(VammWarnings)
 include(GNUInstallDirs)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Eigen from the system; where it has none (a pip build elsewhere), from PyPI's cmeel-eigen, which
+# pyproject.toml lists among the build requirements.
+find_package(Eigen3 3.3 QUIET NO_MODULE)
+if(NOT Eigen3_FOUND)
+  find_package(Python COMPONENTS Interpreter)
+  execute_process(COMMAND ${Python_EXECUTABLE} -m cmeel cmake OUTPUT_VARIABLE VAMM_CMEEL_PREFIX
+                  OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE VAMM_CMEEL_RESULT ERROR_QUIET)
+  if(VAMM_CMEEL_RESULT EQUAL 0)
+    list(APPEND CMAKE_PREFIX_PATH ${VAMM_CMEEL_PREFIX})
+  endif()
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+endif()
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/vamm/version.hpp @ONLY)
 
