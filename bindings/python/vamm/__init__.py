@@ -6,3 +6,4 @@ Quaternions are ``[w, x, y, z]``; twists and wrenches ``[linear; angular]`` in w
 
 from ._core import *  # noqa: F401,F403
 from ._core import __version__  # noqa: F401
+from . import checked  # noqa: F401
