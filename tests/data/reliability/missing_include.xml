@@ -1,0 +1,3 @@
+<mujoco model="missing include">
+  <include file="no_such_file.xml"/>
+</mujoco>

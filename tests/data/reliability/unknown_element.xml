@@ -1,0 +1,5 @@
+<mujoco model="unknown element">
+  <worldbody>
+    <teleporter name="nowhere"/>
+  </worldbody>
+</mujoco>
