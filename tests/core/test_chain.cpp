@@ -1,4 +1,6 @@
 // Heap use inside update() is forbidden below through Eigen's runtime allocation check.
+// eigen_assert must stay live in Release builds, or the allocation check below would be compiled out.
+#undef NDEBUG
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <catch2/catch.hpp>
 

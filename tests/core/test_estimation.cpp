@@ -1,3 +1,5 @@
+// eigen_assert must stay live in Release builds, or the allocation check below would be compiled out.
+#undef NDEBUG
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <catch2/catch.hpp>
 
