@@ -117,6 +117,7 @@ SimulationOptions SimulationOptions::ideal() {
   options.torque_noise.delay_cycles = 0;
   options.acceleration = AccelerationSource::Simulator;
   options.estimator.cutoff_hz = 0.0;
+  options.estimator.max_damping = 0.0;
   return options;
 }
 
@@ -412,9 +413,8 @@ void Simulation::measure() {
 // MuJoCo's force/torque sensor gives the force and torque the parent (bracelet) exerts on the tool at
 // the sensor site, in the site frame. The tool is in equilibrium under that, its weight and f_ext, so
 // (statically, as a real sensor's gravity compensation assumes) f_ext = -F - m g and the torque about
-// the tool point follows from the lever arms of F and of the tool's weight. Exact for applied wrenches
-// and contacts; with the grasp weld engaged MuJoCo 2.2.2 gets the force right but not the torque (it
-// books the weld in cfrc_ext inconsistently), hence true_wrench.
+// the tool point follows from the lever arms of F and of the tool's weight. Exact for applied wrenches;
+// for the weld and contacts see constraint_wrench.
 Vector6 Simulation::converted_sensor_wrench() const {
   const mjModel* m = physics_.model();
   const mjData* d = physics_.data();
@@ -432,45 +432,42 @@ Vector6 Simulation::converted_sensor_wrench() const {
   return wrench;
 }
 
-// The weld's generalized force on the robot's dofs is J_r^T W for the wrench W it exerts at the tool
-// point (it acts on the tool body only), so W follows exactly from the weld's constraint rows.
-Vector6 Simulation::grasp_wrench() const {
-  if (!grasped()) return Vector6::Zero();
+// A constraint acting on the tool body alone (among the robot's bodies) contributes J_r^T W to the
+// robot's generalized forces, for the wrench W it exerts at the tool point; W follows exactly from its
+// rows of efc_J and efc_force, the very forces the dynamics used. (MuJoCo 2.2.2's force/torque sensor
+// gets contacts right but books the weld's torque wrongly.)
+template <typename Selected_>
+Vector6 Simulation::constraint_wrench(Selected_&& selected) const {
   const mjModel* m = physics_.model();
   const mjData* d = physics_.data();
   Eigen::Matrix<double, kCoordinates, 1> generalized = Eigen::Matrix<double, kCoordinates, 1>::Zero();
+  bool any = false;
   for (int row = 0; row < d->nefc; ++row) {
-    if (d->efc_type[row] != mjCNSTR_EQUALITY || d->efc_id[row] != grasp_eq_) continue;
+    if (!selected(row)) continue;
+    any = true;
     for (int i = 0; i < kCoordinates; ++i)
       generalized(i) += d->efc_J[row * m->nv + robot_dof(i)] * d->efc_force[row];
   }
+  if (!any) return Vector6::Zero();
   const Eigen::Matrix<double, 6, kCoordinates> j = robot_jacobian();
   return (j * j.transpose()).ldlt().solve(j * generalized);
 }
 
-// Contacts on the tool's geoms, as the wrench they exert on the tool at the tool point.
+Vector6 Simulation::grasp_wrench() const {
+  const mjData* d = physics_.data();
+  return constraint_wrench(
+      [&](int row) { return d->efc_type[row] == mjCNSTR_EQUALITY && d->efc_id[row] == grasp_eq_; });
+}
+
+// Contacts between the tool's geoms and anything but the robot.
 Vector6 Simulation::tool_contact_wrench() const {
   const mjModel* m = physics_.model();
   const mjData* d = physics_.data();
-  const Vector3 tool_point = Eigen::Map<const Vector3>(d->site_xpos + 3 * tool_site_);
-  Vector6 wrench = Vector6::Zero();
-  for (int c = 0; c < d->ncon; ++c) {
-    const mjContact& contact = d->contact[c];
-    const bool tool_first = m->geom_bodyid[contact.geom1] == tool_body_;
-    const bool tool_second = m->geom_bodyid[contact.geom2] == tool_body_;
-    if (tool_first == tool_second) continue;
-    double local[6];
-    mj_contactForce(m, d, c, local);
-    // mj_contactForce gives the force of geom1 on geom2 in the contact frame (rows: normal, tangents).
-    const Eigen::Matrix3d frame =
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(contact.frame);
-    const double sign = tool_second ? 1.0 : -1.0;
-    const Vector3 force = sign * frame.transpose() * Eigen::Map<const Vector3>(local);
-    const Vector3 torque = sign * frame.transpose() * Eigen::Map<const Vector3>(local + 3);
-    wrench.head<3>() += force;
-    wrench.tail<3>() += torque + (Eigen::Map<const Vector3>(contact.pos) - tool_point).cross(force);
-  }
-  return wrench;
+  return constraint_wrench([&](int row) {
+    if (d->efc_type[row] < mjCNSTR_CONTACT_FRICTIONLESS) return false;
+    const mjContact& contact = d->contact[d->efc_id[row]];
+    return (m->geom_bodyid[contact.geom1] == tool_body_) != (m->geom_bodyid[contact.geom2] == tool_body_);
+  });
 }
 
 int Simulation::robot_dof(int i) const {

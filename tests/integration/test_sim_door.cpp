@@ -201,14 +201,14 @@ TEST_CASE("an engaged grasp transmits force to the lever without a spike") {
                << m.sensor_wrench.transpose());
   CHECK(m.grasp_wrench.head<3>().norm() > 5.0);
   CHECK(m.true_wrench == m.grasp_wrench);
-  // The joint-torque estimate (ideal model) and the exact constraint wrench agree to the solver's
-  // tolerance; the site sensor's force does too (MuJoCo 2.2.2 mis-places the weld in its torque).
-  CHECK((m.estimated_wrench - m.true_wrench).head<3>().norm() < 0.1);
-  CHECK((m.estimated_wrench - m.true_wrench).tail<3>().norm() < 0.05);
+  // The joint-torque estimate (ideal model) and the weld's constraint wrench agree; the site sensor's
+  // force does too, its torque not (MuJoCo 2.2.2 books the weld's torque wrongly in it).
+  CHECK((m.estimated_wrench - m.true_wrench).norm() < 1e-6);
   CHECK((m.sensor_wrench - m.true_wrench).head<3>().norm() < 0.1);
+  CHECK((m.sensor_wrench - m.true_wrench).tail<3>().norm() > 1.0);
 
   // Released, the same torque swings the lever down until the bar meets the lower finger: now a contact
-  // carries the pull, which the site sensor converts exactly (force and torque), as the estimate does.
+  // carries the pull, which the estimate, the contact's constraint wrench and the site sensor all agree on.
   sim.release_grasp();
   for (int k = 0; k < 1000; ++k) {
     hold(sim, arm);
@@ -219,10 +219,8 @@ TEST_CASE("an engaged grasp transmits force to the lever without a spike") {
   CHECK(sim.lever_angle() > 5.0 * kDegree);
   CHECK(touched.grasp_wrench.norm() == 0.0);
   CHECK(touched.contact_wrench.head<3>().norm() > 5.0);
-  CHECK((touched.sensor_wrench - touched.true_wrench).norm() < 0.05);
-  // Under contact MuJoCo's qacc satisfies the dynamics only to its soft-contact solution, so the ideal
-  // estimate (built on qacc) is off by a few tenths of a newton here (0.36 N seen).
-  CHECK((touched.estimated_wrench - touched.true_wrench).norm() < 0.5);
+  CHECK((touched.estimated_wrench - touched.true_wrench).norm() < 1e-6);
+  CHECK((touched.sensor_wrench - touched.true_wrench).norm() < 0.01);  // static compensation only
 }
 
 TEST_CASE("a weld switched on without the engagement pose would yank the tool (the reason for it)") {

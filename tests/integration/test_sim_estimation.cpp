@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "vamm/sim/simulation.hpp"
 
@@ -95,10 +96,14 @@ TEST_CASE("without external wrench everything reads zero: the tool's weight is r
   CHECK(Eigen::Map<const Eigen::Vector3d>(d->sensordata + adr).norm() == Approx(0.9 * 9.81).epsilon(1e-3));
 }
 
-TEST_CASE("with accelerations from velocity differences the estimate errs by a stated, small amount") {
+namespace {
+
+// Worst estimate error (force, torque) over a pushed motion, with accelerations from velocity differences.
+std::pair<double, double> finite_difference_error(int integrator) {
   vamm::sim::SimulationOptions options = vamm::sim::SimulationOptions::ideal();
   options.acceleration = vamm::sim::AccelerationSource::FiniteDifference;
   Simulation sim(vamm::sim::SceneSpec::hand_guiding(), with_models(options));
+  sim.physics().model()->opt.integrator = integrator;
   const vamm::sim::ArmVector start = sim.arm_positions();
   sim.apply_tool_wrench(test_wrench());
   double worst_force = 0.0, worst_torque = 0.0;
@@ -114,13 +119,27 @@ TEST_CASE("with accelerations from velocity differences the estimate errs by a s
     worst_force = std::max(worst_force, error.head<3>().cwiseAbs().maxCoeff());
     worst_torque = std::max(worst_torque, error.tail<3>().cwiseAbs().maxCoeff());
   }
-  std::printf("finite-difference accelerations: worst estimate error %.3g N, %.3g N m\n", worst_force,
-              worst_torque);
-  // (q'(t+h) - q'(t)) / h is the implicit integrator's acceleration, (M + h D)^-1 f rather than M^-1 f:
-  // with the servos' kv in D the difference is of order h kv / I of the servo torque changes.
-  CHECK(worst_force > 1e-6);
-  CHECK(worst_force < 1.0);
-  CHECK(worst_torque < 0.2);
+  return {worst_force, worst_torque};
+}
+
+}  // namespace
+
+TEST_CASE("with accelerations from velocity differences the estimate errs by a stated amount") {
+  // The scenes' semi-implicit Euler advances the robot's velocities by exactly h qacc (its joints have
+  // no damping to treat implicitly), so (q'(t+h) - q'(t)) / h is MuJoCo's acceleration.
+  const auto euler = finite_difference_error(mjINT_EULER);
+  std::printf("finite-difference accelerations, Euler: worst estimate error %.3g N, %.3g N m\n", euler.first,
+              euler.second);
+  CHECK(euler.first < 1e-6);
+  CHECK(euler.second < 1e-6);
+  // MuJoCo's implicit integrator advances them by h (M + h D)^-1 f instead of h M^-1 f: with the servos'
+  // kv in D, the differences then miss h kv q'' on every servo, a few tenths of a newton at the tool.
+  const auto implicit = finite_difference_error(mjINT_IMPLICIT);
+  std::printf("finite-difference accelerations, implicit: worst estimate error %.3g N, %.3g N m\n",
+              implicit.first, implicit.second);
+  CHECK(implicit.first > 0.05);
+  CHECK(implicit.first < 1.0);
+  CHECK(implicit.second < 0.2);
 }
 
 TEST_CASE("with the default model errors and sensor noise the error is of the order of the paper's Table 3") {

@@ -34,7 +34,7 @@ TEST_CASE("every scene and model file loads in MuJoCo 2.2.2") {
   const vamm::sim::Physics door = vamm::sim::Physics::from_file(kModels + "/scene_door.xml");
   CHECK(door.model()->nq == 12);
   CHECK(door.model()->nu == 10);
-  CHECK(door.model()->opt.integrator == mjINT_IMPLICIT);
+  CHECK(door.model()->opt.integrator == mjINT_EULER);
   CHECK(door.model()->opt.timestep == 0.001);
 }
 

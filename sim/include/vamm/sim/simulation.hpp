@@ -79,8 +79,8 @@ struct SimulationOptions {
   WrenchEstimatorConfig<double> estimator;
   bool bias_feedforward = true;
 
-  // No model errors, no torque noise, bias or delay, MuJoCo's accelerations, no filter: the estimate
-  // then equals the true external wrench (up to the solver's precision).
+  // No model errors, no torque noise, bias or delay, MuJoCo's accelerations, no filter and no damping
+  // of the pseudo-inverse: the estimate then equals the true external wrench on the tool.
   static SimulationOptions ideal();
 };
 
@@ -93,12 +93,13 @@ struct Measurement {
   ArmVector tau_sensor = ArmVector::Zero();  // as read: + bias + noise, delayed
   ArmVector tau_model = ArmVector::Zero();   // the robot's model torques M q'' + C q' + g
   ArmJacobian jacobian = ArmJacobian::Zero();
-  // Wrist F/T site sensor, converted, tool weight removed (statically compensated, like a real one). Its
-  // torque is wrong while the grasp weld is engaged (MuJoCo 2.2.2); true_wrench is the ground truth.
+  // Wrist F/T site sensor, converted, tool weight removed (statically compensated, like a real one).
+  // Exact for applied wrenches and contacts; MuJoCo 2.2.2 books the grasp weld's torque wrongly in it
+  // (its force is right): true_wrench is the ground truth.
   Vector6 sensor_wrench = Vector6::Zero();
   Vector6 applied_wrench = Vector6::Zero();    // operator + apply_tool_wrench, at the tool point
-  Vector6 contact_wrench = Vector6::Zero();    // contacts on the tool's geoms
-  Vector6 grasp_wrench = Vector6::Zero();      // the grasp weld
+  Vector6 contact_wrench = Vector6::Zero();    // contacts on the tool's geoms (from the solver's forces)
+  Vector6 grasp_wrench = Vector6::Zero();      // the grasp weld (from the solver's forces)
   Vector6 true_wrench = Vector6::Zero();       // applied + contact + grasp: the exact f_ext on the tool
   Vector6 estimated_wrench = Vector6::Zero();  // WrenchEstimator, filtered
   Vector6 estimated_raw = Vector6::Zero();     // WrenchEstimator before the filter
@@ -224,6 +225,8 @@ class Simulation {
   void update_latch();
   void measure();
   Vector6 converted_sensor_wrench() const;
+  template <typename Selected_>
+  Vector6 constraint_wrench(Selected_&& selected) const;
   Vector6 grasp_wrench() const;
   Vector6 tool_contact_wrench() const;
   int robot_dof(int i) const;
