@@ -8,10 +8,10 @@
 #include "vamm/pose.hpp"
 #include "vamm/quaternion.hpp"
 
+#include "vamm/admittance.hpp"
 #include "vamm/admittance_state.hpp"
 #include "vamm/gains.hpp"
 #include "vamm/lyapunov_monitor.hpp"
-#include "vamm/admittance.hpp"
 
 #include "vamm/base.hpp"
 #include "vamm/chain.hpp"

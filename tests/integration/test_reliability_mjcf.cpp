@@ -32,8 +32,8 @@ TEST_CASE("malformed and missing MJCF files are refused naming the file and MuJo
     const char* file;
     const char* reason;  // a fragment of MuJoCo 2.2.2's own message
   } cases[] = {
-      {"truncated.xml", "XML parse error"},         {"unknown_element.xml", "Schema violation"},
-      {"missing_include.xml", "no_such_file.xml"},  {"bad_attribute.xml", "range"},
+      {"truncated.xml", "XML parse error"},        {"unknown_element.xml", "Schema violation"},
+      {"missing_include.xml", "no_such_file.xml"}, {"bad_attribute.xml", "range"},
       {"does_not_exist.xml", "FILE_NOT_FOUND"},
   };
   for (const auto& c : cases) {
