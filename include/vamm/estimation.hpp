@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "vamm/detail/cholesky.hpp"
+#include "vamm/detail/dls.hpp"
 
 #include "vamm/error.hpp"
 #include "vamm/status.hpp"
@@ -115,9 +116,7 @@ class WrenchEstimator {
 
  private:
   Scalar damping_squared(Scalar sigma_min) const noexcept {
-    if (!(sigma_min < config_.damping_threshold)) return Scalar(0);
-    const Scalar ratio = sigma_min / config_.damping_threshold;
-    return (Scalar(1) - ratio * ratio) * config_.max_damping * config_.max_damping;
+    return detail::adaptive_damping_squared(sigma_min, config_.damping_threshold, config_.max_damping);
   }
 
   // Exact discretization of the first-order low-pass y' = 2 pi fc (x - y) over one sample.
