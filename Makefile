@@ -45,12 +45,14 @@ test-cpp: build
 test-python: wheel
 	$(VENV_PYTHON) -m pytest -q tests/python
 
-# The C++ suite again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# The C++ suite again under AddressSanitizer + UndefinedBehaviorSanitizer. The one suppression is a leak
+# inside urdfdom 3.0 on malformed descriptions (tests/fuzz/lsan.supp), not in vamm.
 test-asan: deps
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVAMM_SANITIZE=ON -DVAMM_WERROR=$(WERROR) \
 	  -DVAMM_BUILD_PYTHON=OFF -DVAMM_BUILD_BENCHMARKS=OFF -DVAMM_BUILD_EXAMPLES=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
-	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp \
+	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
 
 # An out-of-tree project built against the installed package, the way firmware includes the core.
 test-consumer: build
