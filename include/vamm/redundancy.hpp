@@ -42,6 +42,10 @@ struct AdaptiveDamping {
                                  "must be finite and >= 0");
     if (threshold > Scalar(0) && max_damping == Scalar(0))
       return Validation::failure(max_damping_field, 0.0, "must be > 0 when threshold > 0");
+    // lambda^2 enters A A^T + lambda^2 I (eq. 5): its square must be representable.
+    if (!std::isfinite(max_damping * max_damping))
+      return Validation::failure(max_damping_field, static_cast<double>(max_damping),
+                                 "is too large: its square overflows");
     return {};
   }
 };

@@ -21,8 +21,11 @@ Resolution::Config config_from(vamm::fuzz::Input& input) {
   return config;
 }
 
+// Damping that can act on Jacobians of this input range (entries up to 2): a threshold far below the
+// round-off of a singular value (e.g. a subnormal one) never switches the damping on, so a singular level
+// then fails as documented for threshold = 0.
 bool damps(const vamm::AdaptiveDamping<double>& damping) {
-  return damping.threshold > 0.0 && damping.max_damping > 1e-100;
+  return damping.threshold >= 1e-6 && damping.max_damping >= 1e-6;
 }
 
 bool all_finite_or_limits_infinite(const Eigen::Matrix<double, kInputs, 1>& limits) {
