@@ -149,6 +149,19 @@ def wmm_model(sim, config):
                                   wheel_speed_limit=limit)
 
 
+def start_at_paper_q0(config, seed):
+    """The hand-guiding scene reset to the paper's q0, the controller's model of it, and the initial
+    EE position, orientation [w, x, y, z] and base position that the references are built on."""
+    import vamm.sim
+
+    sim = vamm.sim.load("hand_guiding", seed=seed)
+    sim.reset(vamm.sim.Simulation.paper_q0())
+    wmm = wmm_model(sim, config)
+    q = sim.measurement.q
+    pose0 = wmm.ee_pose(q)
+    return sim, wmm, pose0[:3, 3].copy(), quat_from_matrix(pose0[:3, :3]), np.asarray(q[:2]).copy()
+
+
 def write_json(path, data):
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

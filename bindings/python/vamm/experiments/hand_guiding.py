@@ -55,13 +55,7 @@ def trial(spec):
     cfg, law, variant, hand = spec["config"], spec["law"], spec["variant"], spec["hand"]
     hc = cfg["hand_guiding"]
     duration = spec.get("duration_s", hc["duration_s"])
-    sim = vamm.sim.load("hand_guiding", seed=spec["seed"])
-    sim.reset(vamm.sim.Simulation.paper_q0())
-    wmm = common.wmm_model(sim, cfg)
-    q = sim.measurement.q
-    pose0 = wmm.ee_pose(q)
-    p0, quat0 = pose0[:3, 3].copy(), common.quat_from_matrix(pose0[:3, :3])
-    b0 = np.asarray(q[:2]).copy()
+    sim, wmm, p0, quat0, b0 = common.start_at_paper_q0(cfg, spec["seed"])
     controller = vamm.Controller(wmm, admittance_parameters(law), base_rows=[0, 1],
                                  ee_tracking_gain=cfg["tracking"]["ee_tracking_gain"],
                                  base_tracking_gain=cfg["tracking"]["base_tracking_gain"])

@@ -23,13 +23,7 @@ def trial(spec):
     tc = cfg["tracking"]
     radius_ee, radius_base = tc[scenario]["radius_ee_m"], tc[scenario]["radius_base_m"]
     duration = spec.get("duration_s", tc["duration_s"])
-    sim = vamm.sim.load("hand_guiding", seed=spec["seed"])
-    sim.reset(vamm.sim.Simulation.paper_q0())
-    wmm = common.wmm_model(sim, cfg)
-    q = sim.measurement.q
-    pose0 = wmm.ee_pose(q)
-    p0, quat0 = pose0[:3, 3].copy(), common.quat_from_matrix(pose0[:3, :3])
-    b0 = np.asarray(q[:2]).copy()
+    sim, wmm, p0, quat0, b0 = common.start_at_paper_q0(cfg, spec["seed"])
     controller = vamm.Controller(wmm, vamm.paper_nominal_gains(), base_rows=tc["base_rows"],
                                  ee_tracking_gain=tc["ee_tracking_gain"],
                                  base_tracking_gain=tc["base_tracking_gain"])
