@@ -59,11 +59,6 @@ void bind_options(py::module_& m) {
       .value("SIMULATOR", AccelerationSource::Simulator)
       .value("FINITE_DIFFERENCE", AccelerationSource::FiniteDifference);
 
-  py::class_<WrenchEstimatorConfig<double>>(m, "WrenchEstimatorConfig")
-      .def(py::init<>())
-      .def_readwrite("damping_threshold", &WrenchEstimatorConfig<double>::damping_threshold)
-      .def_readwrite("max_damping", &WrenchEstimatorConfig<double>::max_damping)
-      .def_readwrite("cutoff_hz", &WrenchEstimatorConfig<double>::cutoff_hz);
 
   py::class_<SimulationOptions>(m, "SimulationOptions")
       .def(py::init<>())
@@ -181,12 +176,15 @@ void bind_simulation(py::module_& m) {
       .def("reset", py::overload_cast<const Coordinates&>(&Simulation::reset), py::arg("q"))
       .def("reset_keyframe", &Simulation::reset_keyframe, py::arg("name"))
       .def("randomize", &Simulation::randomize, py::arg("seed"))
-      .def("set_base_rates", &Simulation::set_base_rates, py::arg("rates"))
-      .def("set_arm_velocities", &Simulation::set_arm_velocities, py::arg("velocities"))
+      .def("set_base_rates", &Simulation::set_base_rates, py::arg("rates"),
+           "Base servo targets [x', y', theta'] (world). NaN/Inf: returns Status.NonFiniteInput, target zero.")
+      .def("set_arm_velocities", &Simulation::set_arm_velocities, py::arg("velocities"),
+           "Arm joint velocity targets. NaN/Inf: returns Status.NonFiniteInput, targets zero.")
       .def(
-          "command", [](Simulation& sim, const Command& v) { sim.command(sim.mecanum_base(), v); },
+          "command", [](Simulation& sim, const Command& v) { return sim.command(sim.mecanum_base(), v); },
           py::arg("v"),
-          "v = [4 wheel speeds (rad/s); 7 arm joint velocities], through the scene's mecanum G(q_b).")
+          "v = [4 wheel speeds (rad/s); 7 arm joint velocities], through the scene's mecanum G(q_b).\n"
+          "NaN/Inf: returns Status.NonFiniteInput and holds base and arm still.")
       .def("step", &Simulation::step)
       .def("mecanum_base", &Simulation::mecanum_base)
       .def_property_readonly("time", &Simulation::time)
@@ -205,7 +203,9 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly("tool_twist", &Simulation::tool_twist)
       .def_property_readonly("arm_jacobian", &Simulation::arm_jacobian)
       .def_property_readonly("measurement", &Simulation::measurement, py::return_value_policy::copy)
-      .def("apply_tool_wrench", &Simulation::apply_tool_wrench, py::arg("wrench"))
+      .def("apply_tool_wrench", &Simulation::apply_tool_wrench, py::arg("wrench"),
+           "External wrench on the robot at the tool point (world). NaN/Inf: returns\n"
+           "Status.NonFiniteInput and the previous wrench stays applied.")
       .def(
           "attach_operator",
           [](Simulation& sim, const OperatorParameters& p) { sim.attach_operator(Operator(p)); },
@@ -342,10 +342,12 @@ py::dict run_trial_py(Simulation& sim, const std::string& law, const Eigen::Ref<
 void bind_sim(py::module_& m) {
 #ifdef VAMM_HAVE_SIM
   py::module_ sim = m.def_submodule("_sim", "MuJoCo 2.2 harness (use the Python package vamm.sim).");
-  // Translators run newest first, so the derived DivergenceError is registered after its base.
-  const auto& simulation_error =
-      py::register_exception<vamm::sim::SimulationError>(sim, "SimulationError", PyExc_RuntimeError);
-  py::register_exception<vamm::sim::DivergenceError>(sim, "DivergenceError", simulation_error.ptr());
+  // A bad scene or option is a configuration error like the library's own (ValueError); divergence is
+  // a failure of the run (RuntimeError).
+  py::register_exception<vamm::sim::SimulationError>(sim, "SimulationError", PyExc_ValueError);
+  py::register_exception<vamm::sim::DivergenceError>(sim, "DivergenceError", PyExc_RuntimeError);
+  // The estimator's configuration is the library's own (vamm.WrenchEstimatorConfig), named here too.
+  sim.attr("WrenchEstimatorConfig") = m.attr("WrenchEstimatorConfig");
   bind_options(sim);
   bind_scene(sim);
   bind_operator(sim);

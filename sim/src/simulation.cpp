@@ -149,11 +149,12 @@ Simulation::Simulation(Physics physics, const SimulationOptions& options, const 
   const double ratio = options_.control_period / physics_.timestep();
   substeps_ = static_cast<int>(std::lround(ratio));
   if (substeps_ < 1 || std::abs(ratio - substeps_) > 1e-9)
-    throw SimulationError("control_period = " + std::to_string(options_.control_period) +
+    throw SimulationError("'" + physics_.source() + "': control_period = " +
+                          std::to_string(options_.control_period) +
                           " s must be a whole multiple of the model's timestep " +
                           std::to_string(physics_.timestep()) + " s");
   if (options_.torque_noise.delay_cycles < 0)
-    throw SimulationError("torque_noise.delay_cycles = " +
+    throw SimulationError("'" + physics_.source() + "': torque_noise.delay_cycles = " +
                           std::to_string(options_.torque_noise.delay_cycles) + " must be >= 0");
   bind_elements();
   read_geometry();
@@ -293,11 +294,27 @@ void Simulation::clear_history() {
   measurement_.jacobian = arm_jacobian();
 }
 
-void Simulation::set_base_rates(const Vector3& rates) { base_rate_targets_ = rates; }
+// Non-finite targets would reach MuJoCo's controls and make the next step diverge; like the library's
+// hot path, a setter refuses them with a status and holds the robot still (zero target) instead.
+Status Simulation::set_base_rates(const Vector3& rates) {
+  const bool finite = rates.allFinite();
+  base_rate_targets_ = finite ? rates : Vector3::Zero();
+  return finite ? Status::Ok : Status::NonFiniteInput;
+}
 
-void Simulation::set_arm_velocities(const ArmVector& velocities) { arm_velocity_targets_ = velocities; }
+Status Simulation::set_arm_velocities(const ArmVector& velocities) {
+  const bool finite = velocities.allFinite();
+  arm_velocity_targets_ = finite ? velocities : ArmVector::Zero();
+  return finite ? Status::Ok : Status::NonFiniteInput;
+}
 
-void Simulation::apply_tool_wrench(const Vector6& wrench) { applied_wrench_ = wrench; }
+// A non-finite external wrench is refused and the previous one stays applied: the world does not
+// change because a script passed garbage.
+Status Simulation::apply_tool_wrench(const Vector6& wrench) {
+  if (!wrench.allFinite()) return Status::NonFiniteInput;
+  applied_wrench_ = wrench;
+  return Status::Ok;
+}
 
 void Simulation::attach_operator(const Operator& hand) {
   operator_ = hand;

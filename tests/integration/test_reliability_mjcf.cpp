@@ -1,10 +1,12 @@
-// Malformed, missing or unsuitable MJCF scene files: the loader throws vamm::sim::SimulationError
-// naming the file and repeating MuJoCo's own reason (or naming the element the harness needs),
-// never crashes, aborts or hangs. The files are in tests/data/reliability/.
+// Malformed, missing or unsuitable MJCF scene files: the loader throws vamm::sim::SimulationError (a
+// vamm::Error) naming the file and repeating MuJoCo's own reason (or naming the element the harness
+// needs), never crashes, aborts or hangs. The files are in tests/data/reliability/.
 #include <catch2/catch.hpp>
 
+#include <stdexcept>
 #include <string>
 
+#include "vamm/error.hpp"
 #include "vamm/sim/physics.hpp"
 #include "vamm/sim/simulation.hpp"
 
@@ -54,4 +56,11 @@ TEST_CASE("a valid MJCF without the WMM is refused naming the file and the missi
   const std::string message = load_error([&] { vamm::sim::Simulation simulation(path); });
   CHECK_THAT(message, Catch::Matchers::Contains(path));
   CHECK_FALSE(message.empty());
+}
+
+TEST_CASE("MJCF errors are the library's configuration error, a std::invalid_argument") {
+  // So one catch (or Python's ValueError) covers a bad URDF, a bad gain and a bad scene alike.
+  const std::string path = data_file("truncated.xml");
+  CHECK_THROWS_AS(vamm::sim::Physics::from_file(path), vamm::Error);
+  CHECK_THROWS_AS(vamm::sim::Simulation(path), std::invalid_argument);
 }

@@ -169,3 +169,41 @@ def test_run_trial_rejects_bad_references():
     reference["base"] = np.zeros((5, 2))
     with pytest.raises(ValueError, match="rows"):
         vs.run_trial(sim, "variable", **reference)
+
+
+def test_non_finite_commands_return_the_status_and_hold_the_robot_still():
+    sim = vs.load("hand_guiding", options="ideal")
+    assert sim.set_base_rates(np.array([0.2, 0.0, 0.0])) == vamm.Status.OK
+    assert sim.set_arm_velocities(np.full(7, 0.2)) == vamm.Status.OK
+    for _ in range(300):
+        sim.step()
+    assert sim.base_rates[0] == pytest.approx(0.2, abs=0.005)
+    assert sim.set_base_rates(np.array([np.nan, 0.0, 0.0])) == vamm.Status.NON_FINITE_INPUT
+    assert sim.set_arm_velocities(np.full(7, np.inf)) == vamm.Status.NON_FINITE_INPUT
+    for _ in range(500):
+        sim.step()
+    assert np.linalg.norm(sim.base_rates) < 0.005
+    assert np.abs(sim.arm_velocities).max() < 0.01
+    command = np.full(11, 0.2)
+    command[7] = np.nan
+    assert sim.command(command) == vamm.Status.NON_FINITE_INPUT
+    # The next good command acts as if the bad ones never came.
+    assert sim.set_base_rates(np.array([0.0, 0.1, 0.0])) == vamm.Status.OK
+    for _ in range(500):
+        sim.step()
+    assert sim.base_rates[1] == pytest.approx(0.1, abs=0.005)
+
+
+def test_a_non_finite_external_wrench_is_refused_and_the_previous_one_stays():
+    sim = vs.load("hand_guiding", options="ideal")
+    push = np.array([5.0, 0, 0, 0, 0, 0])
+    assert sim.apply_tool_wrench(push) == vamm.Status.OK
+    assert sim.apply_tool_wrench(np.array([np.nan, 0, 0, 0, 0, 0])) == vamm.Status.NON_FINITE_INPUT
+    sim.step()
+    np.testing.assert_allclose(sim.measurement.applied_wrench, push)
+
+
+def test_scene_errors_are_value_errors_naming_the_file_and_field():
+    assert issubclass(vs.SimulationError, ValueError)
+    with pytest.raises(ValueError, match=r"vamm_scene\.xml.*control_period"):
+        vs.load("hand_guiding", control_period=0.00123)

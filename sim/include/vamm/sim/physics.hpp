@@ -6,22 +6,27 @@
 // kinematics, collisions and velocity-dependent terms of the current state.
 #include <mujoco/mujoco.h>
 
+#include "vamm/error.hpp"
+
 #include <stdexcept>
 #include <string>
 
 namespace vamm::sim {
 
-// A model that cannot be loaded or lacks an element the harness needs.
-class SimulationError : public std::runtime_error {
+// A model that cannot be loaded, lacks an element the harness needs, or options that do not fit it:
+// a configuration error like any other of the library (vamm::Error, so Python sees ValueError). The
+// message names the file and, for MuJoCo's own load errors, repeats MuJoCo's message.
+class SimulationError : public vamm::Error {
  public:
-  using std::runtime_error::runtime_error;
+  using vamm::Error::Error;
 };
 
 // MuJoCo met a NaN, Inf or huge value in qpos, qvel or qacc. MuJoCo 2.2 would reset the data and carry
 // on with only a warning counter; here the step throws and the object refuses further steps until reset.
-class DivergenceError : public SimulationError {
+// A failure of the run, not of the configuration: a std::runtime_error (Python RuntimeError).
+class DivergenceError : public std::runtime_error {
  public:
-  using SimulationError::SimulationError;
+  using std::runtime_error::runtime_error;
 };
 
 class Physics {

@@ -138,15 +138,26 @@ class Simulation {
   void randomize(std::uint64_t seed);
 
   // Servo targets, held until changed: base rates [x', y', theta'] (world) and arm joint velocities.
-  void set_base_rates(const Vector3& rates);
-  void set_arm_velocities(const ArmVector& velocities);
+  // A NaN or Inf target returns Status::NonFiniteInput and sets that target to zero.
+  Status set_base_rates(const Vector3& rates);
+  Status set_arm_velocities(const ArmVector& velocities);
   // v = [v_b; v_m] through any base model: base rates = G(q_b) v_b at the current base pose (eq. 1).
+  // A non-finite v stops base and arm alike (both targets zero), not only the part it came in.
   template <typename Base_, typename Derived_>
-  void command(const Base_& base, const Eigen::MatrixBase<Derived_>& v) {
+  Status command(const Base_& base, const Eigen::MatrixBase<Derived_>& v) {
     static_assert(Derived_::RowsAtCompileTime == Base_::kInputs + kArmJoints, "v must be [v_b; v_m]");
+    if (!v.allFinite()) {
+      set_base_rates(Vector3::Zero());
+      set_arm_velocities(ArmVector::Zero());
+      return Status::NonFiniteInput;
+    }
     const Vector3 q_b = base_pose();
-    set_base_rates(base.G(q_b) * v.template head<Base_::kInputs>());
-    set_arm_velocities(v.template tail<kArmJoints>());
+    const Status base_status = set_base_rates(base.G(q_b) * v.template head<Base_::kInputs>());
+    if (!ok(base_status)) {  // G itself non-finite (a corrupted base model): stop everything
+      set_arm_velocities(ArmVector::Zero());
+      return base_status;
+    }
+    return set_arm_velocities(v.template tail<kArmJoints>());
   }
   // The scene's own base as a library model (wheel geometry from wmm.xml).
   MecanumBase<double> mecanum_base() const;
@@ -171,8 +182,9 @@ class Simulation {
 
   const Measurement& measurement() const noexcept { return measurement_; }
 
-  // A wrench the environment exerts on the robot at the tool point (world axes), held until changed.
-  void apply_tool_wrench(const Vector6& wrench);
+  // A wrench the environment exerts on the robot at the tool point (world axes), held until changed;
+  // a non-finite one returns Status::NonFiniteInput and the previous wrench stays.
+  Status apply_tool_wrench(const Vector6& wrench);
   // The operator grabs the tool where it is now; its wrench is applied every physics step.
   void attach_operator(const Operator& hand);
   void detach_operator();
