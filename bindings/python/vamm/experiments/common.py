@@ -10,6 +10,8 @@ import tomllib
 
 import numpy as np
 
+import vamm
+
 from .config import CONFIG
 
 
@@ -95,46 +97,28 @@ def minimum_jerk(t, start, duration):
     return s, rate
 
 
+# Quaternions [w, x, y, z] through the library's own bound functions (quaternion.hpp), so that the
+# experiments measure with the same algebra the controller uses.
 def quat_from_matrix(R):
-    """[w, x, y, z] of a rotation matrix (Shepperd's method, robust for every rotation)."""
-    trace = np.trace(R)
-    if trace > 0.0:
-        s = 2.0 * np.sqrt(1.0 + trace)
-        q = [0.25 * s, (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s]
-    else:
-        i = int(np.argmax(np.diag(R)))
-        j, k = (i + 1) % 3, (i + 2) % 3
-        s = 2.0 * np.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
-        q = np.zeros(4)
-        q[0] = (R[k, j] - R[j, k]) / s
-        q[1 + i] = 0.25 * s
-        q[1 + j] = (R[j, i] + R[i, j]) / s
-        q[1 + k] = (R[k, i] + R[i, k]) / s
-    q = np.asarray(q, dtype=float)
-    return q if q[0] >= 0.0 else -q
+    return vamm.quat_from_rotation_matrix(np.asarray(R, dtype=float))
 
 
 def quat_from_axis_angle(axis, angle):
-    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
-    return np.concatenate([[np.cos(angle / 2.0)], np.sin(angle / 2.0) * axis])
+    axis = np.asarray(axis, dtype=float)
+    return vamm.quat_exp(axis / np.linalg.norm(axis) * angle)
 
 
 def quat_mul(a, b):
-    w1, v1, w2, v2 = a[0], np.asarray(a[1:]), b[0], np.asarray(b[1:])
-    return np.concatenate([[w1 * w2 - v1 @ v2], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
+    return vamm.quat_mul(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
 
 
 def rotation_vector(q):
-    """The rotation vector (axis * angle, short way) of a unit quaternion [w, x, y, z]."""
-    q = q if q[0] >= 0.0 else -q
-    s = np.linalg.norm(q[1:])
-    if s < 1e-12:
-        return 2.0 * q[1:]
-    return 2.0 * np.arctan2(s, q[0]) * q[1:] / s
+    """The rotation vector (axis * angle, short way) of a unit quaternion."""
+    return vamm.quat_log(np.asarray(q, dtype=float))
 
 
 def conjugate(q):
-    return np.array([q[0], -q[1], -q[2], -q[3]])
+    return vamm.quat_inverse(np.asarray(q, dtype=float))
 
 
 def wmm_model(sim, config):
