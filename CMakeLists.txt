@@ -10,6 +10,7 @@ endif()
 
 option(VAMM_BUILD_TESTS "Build the Catch2 suite" ${VAMM_TOP_LEVEL})
 option(VAMM_BUILD_SIM "Build the MuJoCo 2.2 harness (when MuJoCo is found)" ${VAMM_TOP_LEVEL})
+option(VAMM_SIM_RENDER "Offscreen rendering in vamm::sim (when OSMesa is found)" ON)
 option(VAMM_BUILD_PYTHON "Build the pybind11 module vamm._core" ${VAMM_TOP_LEVEL})
 option(VAMM_BUILD_BENCHMARKS "Build the benchmark executables" ${VAMM_TOP_LEVEL})
 option(VAMM_BUILD_EXAMPLES "Build the C++ examples" ${VAMM_TOP_LEVEL})

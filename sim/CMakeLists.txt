@@ -21,3 +21,18 @@ endforeach()
 if(SKBUILD)
   install(DIRECTORY models/ DESTINATION vamm/models)
 endif()
+
+# Offscreen rendering (OSMesa, CPU): compiled into vamm_sim when VAMM_SIM_RENDER is on and OSMesa is
+# found. The Simulation never calls it; VAMM_HAVE_SIM_RENDER tells users (tests, bindings) it is there.
+if(VAMM_SIM_RENDER)
+  find_path(VAMM_OSMESA_INCLUDE_DIR GL/osmesa.h)
+  find_library(VAMM_OSMESA_LIBRARY OSMesa)
+  if(VAMM_OSMESA_INCLUDE_DIR AND VAMM_OSMESA_LIBRARY)
+    target_sources(vamm_sim PRIVATE src/render.cpp)
+    target_include_directories(vamm_sim PRIVATE ${VAMM_OSMESA_INCLUDE_DIR})
+    target_link_libraries(vamm_sim PRIVATE ${VAMM_OSMESA_LIBRARY})
+    target_compile_definitions(vamm_sim PUBLIC VAMM_HAVE_SIM_RENDER=1)
+  else()
+    message(STATUS "vamm: OSMesa not found (Debian: libosmesa6-dev), vamm::sim is built without rendering")
+  endif()
+endif()
