@@ -36,7 +36,7 @@ struct DoorParameters {
   Scalar panel_width = Scalar(0.9);
   Scalar lever_axis_distance = Scalar(0.8);           // from the hinge axis, along u
   Scalar lever_height = Scalar(1.0);                  // above the hinge's floor point
-  Scalar handle_standoff = Scalar(0.08);              // grasp point in front of the hinge plane (toward -n)
+  Scalar handle_standoff = Scalar(0.10);              // grasp point in front of the hinge axis (toward -n)
   Scalar grasp_radius = Scalar(0.1);                  // grasp point from the lever axis, toward the hinge
   Scalar lever_throw = Scalar(0.7853981633974483);    // 45 deg: the lever's stop
   Scalar latch_release = Scalar(0.6108652381980153);  // 35 deg: the latch lets go past this

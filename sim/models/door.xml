@@ -11,7 +11,10 @@
   away from it, toward +x.
 
   Panel: 0.90 m wide, 2.00 m high, 0.04 m thick, 15 kg (a hollow-core interior door; DoorGym spans
-  6-27 kg), 0.01 m above the floor.
+  6-27 kg), 0.01 m above the floor. It lies behind the hinge axis (local y from -0.04 to 0): like the pin of
+  a real butt hinge, the axis runs along the panel's edge on the face the door opens toward, so that the
+  panel's hinge edge turns away from the jamb. (With the axis on the panel's mid-plane, 1 cm from the
+  jamb, the far corner of the hinge edge swings into the hinge-side wall at 31 deg and stops the door.)
   Hinge "door_hinge" (z axis through the panel's hinge edge), angle 0 = closed, positive = open:
     range 0 to 1.745 rad (100 deg; the lower limit is the door stop);
     damping 2 N m s/rad (DoorGym 1-2);
@@ -21,7 +24,7 @@
     4 + 3 * 1.571 = 8.7 N m, 10.9 N at the handle, under the 22.2 N interior opening-force limit (ADA 404.2.9).
   Lever "lever_hinge": axis normal to the panel 0.80 m from the hinge and 1.00 m above the floor, the
   lever arm pointing toward the hinge, the grasp point 0.10 m from the lever axis and 0.06 m in front of
-  the panel face; positive angle = handle pressed down:
+  the panel face (0.10 m in front of the hinge axis); positive angle = handle pressed down:
     throw 0 to 0.7854 rad (45 deg, BHMA typical);
     return spring 0.5 N m preload plus 1.0 N m/rad: stiffness 1 N m/rad, spring reference -0.5 rad; it
     holds the lever up against its stop and against the lever's own weight (0.3 kg, centre of mass
@@ -36,8 +39,9 @@
   vamm_grasp_tolerance: 0.01 m and 0.0873 rad (5 deg): the grasp weld (wmm_door scenes) engages only
   when the tool site is that close to this site, holding the relative pose it finds then.
 
-  Collision classes: environment geoms contype 1 conaffinity 1. The panel does not touch its own frame
-  (parent-child contacts are filtered), the hinge limit is the stop.
+  Collision classes: environment geoms contype 1 conaffinity 1. The frame is static, so MuJoCo checks
+  the panel against the walls (its parent filter skips bodies welded to the world): the panel clears them
+  at every angle of the hinge range, whose lower limit is the stop.
 -->
 <mujoco model="vamm_door">
   <compiler angle="radian" autolimits="true" eulerseq="XYZ"/>
@@ -69,9 +73,9 @@
       <body name="door_panel">
         <joint name="door_hinge" type="hinge" axis="0 0 1" range="0 1.745" damping="2" frictionloss="0.5"
                stiffness="3" springref="-1.33333333"/>
-        <geom name="panel" type="box" pos="0.45 0 1.01" size="0.45 0.02 1.0" mass="15"/>
+        <geom name="panel" type="box" pos="0.45 -0.02 1.01" size="0.45 0.02 1.0" mass="15"/>
 
-        <body name="lever" pos="0.8 -0.02 1.0">
+        <body name="lever" pos="0.8 -0.04 1.0">
           <joint name="lever_hinge" type="hinge" axis="0 -1 0" range="0 0.7854" damping="0.02" stiffness="1"
                  springref="-0.5"/>
           <inertial pos="-0.05 -0.05 0" mass="0.3" diaginertia="0.0003 0.0006 0.0006"/>

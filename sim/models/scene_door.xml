@@ -1,6 +1,6 @@
 <!--
   Door opening: the WMM at the origin facing +x, the default door ahead (hinge at (2.2, 0.7) m, yaw -90
-  deg, handle grasp point near (2.12, 0, 1.0) m) and one box obstacle on the straight path between them,
+  deg, handle grasp point near (2.10, 0, 1.0) m) and one box obstacle on the straight path between them,
   so that the base has to side-step (the paper's phase A). Obstacle "obstacle_0": 0.30 x 0.50 m,
   0.25 m high, centre (0.95, 0, 0.125) m. The same scene is composed by vamm::sim::compose_scene from
   its default parameters.

@@ -35,14 +35,14 @@ Mat3 rz(double angle) {
 }  // namespace
 
 TEST_CASE("default door: grasp frame where the simulation's door model puts its grasp site", "[door]") {
-  // By hand from door.xml: door frame at (2.2, 0.7, 0) with yaw -90 deg; lever body at (0.8, -0.02, 1.0),
+  // By hand from door.xml: door frame at (2.2, 0.7, 0) with yaw -90 deg; lever body at (0.8, -0.04, 1.0),
   // grasp site at (-0.1, -0.06, 0) in the lever body, xyaxes (0 0 -1) (-1 0 0).
   const Door door;
   const Mat3 frame = rz(-kPi / 2);
   const Vec3 hinge(2.2, 0.7, 0.0);
-  const Vec3 expected = hinge + frame * (Vec3(0.8, -0.02, 1.0) + Vec3(-0.1, -0.06, 0.0));
+  const Vec3 expected = hinge + frame * (Vec3(0.8, -0.04, 1.0) + Vec3(-0.1, -0.06, 0.0));
   CHECK((door.grasp_position(0.0, 0.0) - expected).norm() < 1e-12);
-  CHECK((expected - Vec3(2.12, 0.0, 1.0)).norm() < 1e-12);
+  CHECK((expected - Vec3(2.10, 0.0, 1.0)).norm() < 1e-12);
 
   Mat3 site;
   site.col(0) = frame * Vec3(0, 0, -1);

@@ -1,6 +1,6 @@
 // The default door behaves as door.xml states: closer law, latch that holds against a push until the
 // lever passes 35 degrees, a grasp that engages only within 1 cm and 5 degrees and then transmits force
-// without a spike.
+// without a spike, a panel that clears its frame.
 #include <catch2/catch.hpp>
 
 #include <Eigen/SVD>
@@ -207,20 +207,21 @@ TEST_CASE("an engaged grasp transmits force to the lever without a spike") {
   CHECK((m.sensor_wrench - m.true_wrench).head<3>().norm() < 0.1);
   CHECK((m.sensor_wrench - m.true_wrench).tail<3>().norm() > 1.0);
 
-  // Released, the same torque swings the lever down until the bar meets the lower finger: now a contact
-  // carries the pull, which the estimate, the contact's constraint wrench and the site sensor all agree on.
+  // Released, the same torque swings the lever down through the finger boxes, which do not collide with
+  // the lever (grasp.xml: the weld is the whole grip): nothing acts on the tool any more, as the
+  // estimate and the site sensor confirm.
   sim.release_grasp();
   for (int k = 0; k < 1000; ++k) {
     hold(sim, arm);
     sim.step();
   }
-  const vamm::sim::Measurement& touched = sim.measurement();
-  INFO("true " << touched.true_wrench.transpose() << "\nsensor " << touched.sensor_wrench.transpose());
+  const vamm::sim::Measurement& released = sim.measurement();
+  INFO("true " << released.true_wrench.transpose() << "\nsensor " << released.sensor_wrench.transpose());
   CHECK(sim.lever_angle() > 5.0 * kDegree);
-  CHECK(touched.grasp_wrench.norm() == 0.0);
-  CHECK(touched.contact_wrench.head<3>().norm() > 5.0);
-  CHECK((touched.estimated_wrench - touched.true_wrench).norm() < 1e-6);
-  CHECK((touched.sensor_wrench - touched.true_wrench).norm() < 0.01);  // static compensation only
+  CHECK(released.grasp_wrench.norm() == 0.0);
+  CHECK(released.contact_wrench.norm() == 0.0);
+  CHECK(released.estimated_wrench.norm() < 1e-6);
+  CHECK(released.sensor_wrench.norm() < 0.01);  // static compensation only
 }
 
 TEST_CASE("a weld switched on without the engagement pose would yank the tool (the reason for it)") {
@@ -238,4 +239,30 @@ TEST_CASE("a weld switched on without the engagement pose would yank the tool (t
     peak = std::max(peak, sim.measurement().true_wrench.head<3>().norm());
   }
   CHECK(peak > 100.0);
+}
+
+TEST_CASE("the panel clears the door frame from closed to within a degree of the door stop") {
+  // The hinge axis lies on the panel's edge on the opening side (door.xml), so the hinge edge turns away
+  // from the jamb. MuJoCo's own collision detection is the reference: no panel-wall contact from closed
+  // to 99 deg; at 99.5 deg the panel's face meets the hinge-side jamb's edge, just before the 100 deg
+  // stop, as a door opened fully against its frame. (With the axis on the panel's mid-plane the far
+  // corner met the hinge-side wall at about 31 degrees.)
+  Simulation sim(door_only(), options());
+  mjModel* m = sim.physics().model();
+  mjData* d = sim.physics().data();
+  const int hinge = mj_name2id(m, mjOBJ_JOINT, "door_hinge");
+  const int panel = mj_name2id(m, mjOBJ_GEOM, "panel");
+  REQUIRE(hinge >= 0);
+  REQUIRE(panel >= 0);
+  const double upper = m->jnt_range[2 * hinge + 1];
+  for (double angle = 0.0; angle <= upper - kDegree; angle += 0.5 * kDegree) {
+    sim.reset();
+    d->qpos[m->jnt_qposadr[hinge]] = angle;
+    mj_forward(m, d);
+    int touching = 0;
+    for (int c = 0; c < d->ncon; ++c)
+      if (d->contact[c].geom1 == panel || d->contact[c].geom2 == panel) ++touching;
+    INFO("door angle " << angle / kDegree << " deg");
+    CHECK(touching == 0);
+  }
 }

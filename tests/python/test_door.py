@@ -38,7 +38,7 @@ def rotation_vector(r):
 def test_default_door_matches_the_door_model():
     door = vamm.Door()
     position, wxyz = door.grasp_pose(0.0, 0.0)
-    np.testing.assert_allclose(position, [2.12, 0.0, 1.0], atol=1e-12)
+    np.testing.assert_allclose(position, [2.10, 0.0, 1.0], atol=1e-12)
     np.testing.assert_allclose(rotation_matrix(wxyz), TOOL_Q0, atol=1e-12)
     np.testing.assert_allclose(door.push_direction(), [1, 0, 0], atol=1e-12)
     np.testing.assert_allclose(door.hinge_axis, [0, 0, 1], atol=1e-12)

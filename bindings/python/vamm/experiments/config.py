@@ -86,6 +86,15 @@ CONFIG = {
         # The swing the plan asks for (the target: at least 30 deg opened).
         "swing_angle_deg": 40.0,
         "base_rows": [0, 1, 2],  # paper: base orientation held constant (x, y and yaw)
+        # Share of the grasp point's planar swing motion (phase E) that the base takes ("planned to follow
+        # the EE's motion"). At 0.5 the arm reaches so far through the doorway that the forearm meets the
+        # latch-side jamb at 33 deg of swing; 0.7 carries the arm with the handle, and the chassis front
+        # still stops more than 5 cm short of the wall at the planned 40 deg.
+        "base_follow_fraction": 0.7,
+        # The base's stopping point is shifted this far toward the hinge side of the handle: with the base
+        # straight in front of the handle the forearm passes within millimetres of the latch-side jamb and
+        # meets it at 27-33 deg of swing in half of the trials.
+        "base_hinge_offset_m": 0.10,
         "ee_tracking_gain": 40.0,  # paper Sec. 4.2
         "base_tracking_gain": 20.0,
         "success_door_angle_deg": 30.0,

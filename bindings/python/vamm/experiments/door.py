@@ -64,7 +64,6 @@ def trial(spec):
                                             height=dc["obstacle_height_m"])]
     sim = vamm.sim.load(scene, seed=spec["seed"])
     sim.reset(vamm.sim.Simulation.paper_q0())
-    sim.set_auto_grasp(True)
     wmm = common.wmm_model(sim, cfg)
     q = sim.measurement.q
     pose0 = wmm.ee_pose(q)
@@ -80,9 +79,17 @@ def trial(spec):
     trajectory = parameters.trajectory
     trajectory.swing_angle = np.radians(dc["swing_angle_deg"])
     parameters.trajectory = trajectory
+    parameters.base_follow_fraction = dc["base_follow_fraction"]
     sequencer = vamm.DoorSequencer(planned_door, parameters)
     sequencer.add_obstacle(vamm.GroundBox(mapped_box, [size / 2.0, size / 2.0]))
-    plan = sequencer.plan(p0, quat0, np.asarray(q[:3]))
+    # The base stops where the EE keeps its initial planar offset from the base at the grasp, shifted
+    # toward the hinge side by base_hinge_offset_m (config [door]), so that the arm reaching through the
+    # doorway during the swing keeps clear of the latch-side jamb.
+    reach = p0[:2] - np.asarray(q[:2])
+    toward_hinge = -np.asarray(planned_door.panel_direction(0.0))[:2]
+    goal = (np.asarray(planned_door.grasp_position(0.0, 0.0))[:2] - reach
+            + dc["base_hinge_offset_m"] * toward_hinge)
+    plan = sequencer.plan(p0, quat0, np.asarray(q[:3]), goal)
     if not plan.ok:
         raise RuntimeError(f"door {spec['name']}: plan {plan}")
     observed = true_door.grasp_position(0.0, 0.0) + rng.normal(0.0, dc["perception_sigma_m"], 3)
@@ -95,7 +102,8 @@ def trial(spec):
     dt = sim.control_period
     steps = int(round(dc["duration_limit_s"] / dt))
     names = [("t", 1), ("phase", 1), ("ee_ref", 3), ("ee", 3), ("base_ref", 3), ("base", 3), ("true", 6),
-             ("estimated", 6), ("door", 1), ("lever", 1), ("clearance", 1), ("stiffness", 6), ("grasp_error", 2)]
+             ("estimated", 6), ("contact", 6), ("grasp", 6), ("door", 1), ("lever", 1), ("clearance", 1),
+             ("stiffness", 6), ("grasp_error", 2)]
     log = {k: np.zeros((steps, n)) for k, n in names}
     letters = "-ABCDE"
     approach_start = None
@@ -103,6 +111,10 @@ def trial(spec):
     count = 0
     for k in range(steps):
         m = sim.measurement
+        # The gripper closes in C, at rest at the end of the insertion (Fig. 13a), not as soon as the
+        # moving tool passes within the capture tolerance of the bar during B.
+        if sequencer.phase == vamm.DoorPhase.GRASP and not sim.grasped:
+            sim.try_grasp()
         grasped = grasped or sim.grasped
         released = released or not sim.latched
         update = sequencer.update(dt, sim.grasped, not sim.latched)
@@ -139,6 +151,7 @@ def trial(spec):
         log["ee_ref"][k], log["ee"][k] = ee_ref, sim.tool_pose[0]
         log["base_ref"][k], log["base"][k] = base_ref, sim.base_pose
         log["true"][k], log["estimated"][k] = m.true_wrench, wrench
+        log["contact"][k], log["grasp"][k] = m.contact_wrench, m.grasp_wrench
         log["door"][k], log["lever"][k] = sim.door_angle, sim.lever_angle
         log["clearance"][k] = sim.base_obstacle_clearance
         log["grasp_error"][k] = sim.grasp_distance, sim.grasp_angle
