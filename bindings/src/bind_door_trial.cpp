@@ -1,0 +1,158 @@
+// The C++ door trial (vamm/sim/door_trial.hpp) as vamm.sim.run_door_trial: the whole Sec. 4.3 task,
+// sequencer, perception, tare, controller and physics, in one call without Python in the loop. Python
+// fills DoorTrialConfig from the experiment's configuration (see tests/python/test_door_trial.py).
+// Registered in the harness's submodule, after bind_sim; without MuJoCo there is nothing to bind.
+#include <pybind11/pybind11.h>
+
+#include "bindings.hpp"
+
+#ifdef VAMM_HAVE_SIM
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
+
+#include "vamm/sim/door_trial.hpp"
+#endif
+
+namespace py = pybind11;
+
+namespace vamm::python {
+
+#ifdef VAMM_HAVE_SIM
+namespace {
+
+using namespace vamm::sim;
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+template <typename Vector_>
+RowMatrix rows_of(const std::vector<Vector_>& rows) {
+  RowMatrix matrix(static_cast<Eigen::Index>(rows.size()), rows.empty() ? 0 : rows.front().size());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    matrix.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
+  return matrix;
+}
+
+template <typename Scalar_>
+Eigen::VectorXd column_of(const std::vector<Scalar_>& values) {
+  Eigen::VectorXd result(static_cast<Eigen::Index>(values.size()));
+  for (std::size_t i = 0; i < values.size(); ++i) result(static_cast<Eigen::Index>(i)) = double(values[i]);
+  return result;
+}
+
+// The runner's log under the same keys as vamm.sim.run_trial returns it, and the door's outcome.
+py::dict result_to_dict(const DoorTrialResult& result) {
+  const TrialLog& log = result.log;
+  py::dict d;
+  d["time"] = column_of(log.time);
+  d["q"] = rows_of(log.q);
+  d["command"] = rows_of(log.command);
+  d["tool_pose"] = rows_of(log.tool_pose);
+  d["reference_pose"] = rows_of(log.reference_pose);
+  d["compliant_pose"] = rows_of(log.compliant_pose);
+  d["ee_error"] = rows_of(log.ee_error);
+  d["base_reference"] = rows_of(log.base_reference);
+  d["base_error"] = rows_of(log.base_error);
+  d["estimated_wrench"] = rows_of(log.estimated_wrench);
+  d["true_wrench"] = rows_of(log.true_wrench);
+  d["sensor_wrench"] = rows_of(log.sensor_wrench);
+  d["alpha"] = rows_of(log.alpha);
+  d["stiffness"] = rows_of(log.stiffness);
+  d["damping"] = rows_of(log.damping);
+  d["mass"] = rows_of(log.mass);
+  d["tank_energy"] = column_of(log.tank_energy);
+  d["door_angle"] = column_of(log.door_angle);
+  d["lever_angle"] = column_of(log.lever_angle);
+  d["clearance"] = column_of(log.clearance);
+  d["grasped"] = column_of(log.grasped);
+  d["latched"] = column_of(log.latched);
+  d["status"] = log.status;
+  d["diverged"] = log.diverged;
+  d["message"] = log.message;
+  // Phases as the Python trial numbers them: the index of the letter in "-ABCDE" (0: none).
+  std::vector<int> phase;
+  for (DoorPhase p : result.phase) {
+    const char letter = phase_letter(p);
+    phase.push_back(letter == '-' ? 0 : 1 + (letter - 'A'));
+  }
+  d["phase"] = column_of(phase);
+  d["planned_path"] = rows_of(result.planned_path);
+  d["tare"] = result.tare;
+  d["grasped_seen"] = result.grasped;
+  d["latch_released"] = result.latch_released;
+  d["final_phase"] = result.final_phase;
+  d["max_door_angle"] = result.max_door_angle();
+  d["min_clearance"] = result.min_clearance();
+  d["success"] = result.success();
+  return d;
+}
+
+void bind_config(py::module_& sim) {
+  py::enum_<DoorTrialLaw>(sim, "DoorTrialLaw", "The controller's gain law, with the paper's presets.")
+      .value("FIXED", DoorTrialLaw::Fixed)
+      .value("VARIABLE", DoorTrialLaw::Variable)
+      .value("TANK", DoorTrialLaw::Tank);
+
+  using C = DoorTrialConfig;
+  py::class_<C>(sim, "DoorTrialConfig",
+                "What the robot knows in a door trial: the door as estimated, the handle as seen\n"
+                "(perception_offset = observed bar - planned grasp point), its map of the boxes, the\n"
+                "sequencer's parameters; and the trial's control settings.")
+      .def(py::init<>())
+      .def_static("paper", &C::paper,
+                  "The door experiment's defaults: plan 3 cm / -2 cm off, 40 deg swing, scenario 1's box at\n"
+                  "(0.7, -0.35) mapped exactly, the handle seen exactly.")
+      .def_readwrite("planned_door", &C::planned_door, "vamm.DoorParameters of the estimated door")
+      .def_readwrite("perception_offset", &C::perception_offset,
+                     "observed bar - planned grasp point (3,) [m]")
+      .def_readwrite("mapped_obstacles", &C::mapped_obstacles, "list of vamm.GroundBox (the robot's map)")
+      .def_readwrite("sequencer", &C::sequencer, "vamm.DoorSequencerParameters")
+      .def_readwrite("law", &C::law)
+      .def_readwrite("ee_tracking_gain", &C::ee_tracking_gain)
+      .def_readwrite("base_tracking_gain", &C::base_tracking_gain)
+      .def_readwrite("wheel_rim_speed_limit", &C::wheel_rim_speed_limit, "m/s")
+      .def_readwrite("base_hinge_offset", &C::base_hinge_offset,
+                     "the base's stop shifted this far toward the hinge side (m)")
+      .def_readwrite("grasp_in_phase_c", &C::grasp_in_phase_c,
+                     "close the gripper in C at rest (True) or on capture tolerance (False, auto grasp)")
+      .def_readwrite("tare_duration", &C::tare_duration, "s at rest before the insertion")
+      .def_readwrite("duration_limit", &C::duration_limit, "s")
+      .def_readwrite("success_door_angle", &C::success_door_angle, "rad")
+      .def_readwrite("start", &C::start, "q at the start [x, y, theta, q1..q7]")
+      .def(
+          "validate", [](const C& c) { vamm::sim::detail::require_door_trial(c.validate()); },
+          "Raises ValueError naming the first bad field.");
+
+  sim.def("door_trial_scene", &door_trial_scene, py::arg("box_center"), py::arg("box_size") = 0.3,
+          py::arg("box_height") = 0.25, "The door scene with one (true) box on the floor.");
+}
+
+}  // namespace
+#endif
+
+void bind_door_trial(py::module_& m) {
+#ifdef VAMM_HAVE_SIM
+  py::module_ sim = m.attr("_sim").cast<py::module_>();
+  bind_config(sim);
+  sim.def(
+      "run_door_trial",
+      [](Simulation& simulation, const DoorTrialConfig& config) {
+        DoorTrialResult result;
+        {
+          py::gil_scoped_release release;
+          result = run_door_trial(simulation, config);
+        }
+        return result_to_dict(result);
+      },
+      py::arg("simulation"), py::arg("config"),
+      "One door trial (Sec. 4.3, phases A-E) all in C++: resets the simulation to config.start, runs\n"
+      "until the sequencer ends it or duration_limit passes. Returns run_trial's log as numpy arrays\n"
+      "plus phase (index in '-ABCDE'), planned_path, tare, grasped_seen, latch_released, final_phase,\n"
+      "max_door_angle, min_clearance and success (Table 5's criteria).");
+#else
+  (void)m;
+#endif
+}
+
+}  // namespace vamm::python

@@ -1,0 +1,125 @@
+// The door trial in C++ (sim/include/vamm/sim/door_trial.hpp): with the door experiment's defaults the
+// task succeeds by Table 5's criteria, each checked against the scene itself (MuJoCo's hinge and weld
+// state, the box's footprint, the true door's handle), and a bad configuration is refused naming its field.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "vamm/sim/door_trial.hpp"
+
+namespace {
+
+using vamm::DoorPhase;
+using vamm::sim::DoorTrialConfig;
+using vamm::sim::Simulation;
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+const Eigen::Vector2d kBox(0.7, -0.35);  // scenario 1's nominal box (config.py)
+constexpr double kBoxSize = 0.3;
+
+Simulation door_scene(std::uint64_t seed) {
+  vamm::sim::SimulationOptions options;
+  options.models_dir = std::string(VAMM_SOURCE_DIR) + "/sim/models";
+  options.seed = seed;
+  return Simulation(vamm::sim::door_trial_scene(kBox, kBoxSize), options);
+}
+
+// Distance between the chassis footprint (MuJoCo's "chassis" box, half sizes a, b, centred on the base
+// at x, y, yaw theta) and the true box, by their axis-aligned extents: exact at theta = 0, the task's
+// constant yaw, and a lower bound otherwise (the chassis's axis-aligned bounding box).
+double chassis_to_box(const vamm::sim::Coordinates& q, const Simulation& sim) {
+  const mjModel* m = sim.physics().model();
+  const int chassis = mj_name2id(m, mjOBJ_GEOM, "chassis");
+  const double a = m->geom_size[3 * chassis], b = m->geom_size[3 * chassis + 1];
+  const double c = std::abs(std::cos(q(2))), s = std::abs(std::sin(q(2)));
+  const double hx = c * a + s * b;
+  const double hy = s * a + c * b;
+  const double dx = std::max(0.0, std::abs(q(0) - kBox.x()) - hx - kBoxSize / 2);
+  const double dy = std::max(0.0, std::abs(q(1) - kBox.y()) - hy - kBoxSize / 2);
+  return std::hypot(dx, dy);
+}
+
+}  // namespace
+
+TEST_CASE("a default door trial in C++ opens the door by Table 5's criteria") {
+  Simulation sim = door_scene(3);
+  const DoorTrialConfig config = DoorTrialConfig::paper();
+  const vamm::sim::DoorTrialResult result = vamm::sim::run_door_trial(sim, config);
+  const vamm::sim::TrialLog& log = result.log;
+  INFO(log.message);
+  REQUIRE(vamm::ok(log.status));
+  REQUIRE_FALSE(log.diverged);
+  REQUIRE(result.final_phase == DoorPhase::Done);
+  REQUIRE(result.phase.size() == log.size());
+  CHECK(log.time.back() < config.duration_limit);
+
+  // Phases A to E in order, each for at least one cycle.
+  for (std::size_t k = 1; k < result.phase.size(); ++k) REQUIRE(result.phase[k] >= result.phase[k - 1]);
+  for (DoorPhase p :
+       {DoorPhase::Avoid, DoorPhase::Approach, DoorPhase::Grasp, DoorPhase::Press, DoorPhase::Push})
+    CHECK(std::find(result.phase.begin(), result.phase.end(), p) != result.phase.end());
+
+  // The weld engaged and the latch let go, as the scene logged them; the hinge angle at the end read
+  // from MuJoCo's own joint position is the log's last door angle, and the door opened >= 30 deg.
+  CHECK(std::count(log.grasped.begin(), log.grasped.end(), 1) > 0);
+  CHECK(std::count(log.latched.begin(), log.latched.end(), 0) > 0);
+  const mjModel* m = sim.physics().model();
+  const int hinge = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "door_hinge")];
+  CHECK(sim.physics().data()->qpos[hinge] == Approx(log.door_angle.back()).margin(1e-12));
+  CHECK(result.max_door_angle() >= 30.0 * kDegree);
+
+  // No base-obstacle contact: the chassis footprint stays clear of the true box at every cycle.
+  double least = 1e9;
+  for (const auto& q : log.q) least = std::min(least, chassis_to_box(q, sim));
+  CHECK(least > 0.0);
+  CHECK(result.min_clearance() == Approx(least).margin(0.02));
+
+  // With the handle seen exactly, B ends with the reference on the true door's grasp point (the plan's
+  // door is 3 cm and 2 cm off), where the grasp engaged.
+  const vamm::Door<double> true_door;
+  const auto last_b =
+      std::find(result.phase.begin(), result.phase.end(), DoorPhase::Grasp) - result.phase.begin() - 1;
+  REQUIRE(last_b > 0);
+  const Eigen::Vector3d reference = log.reference_pose[std::size_t(last_b)].head<3>();
+  CHECK((reference - true_door.grasp_position(0.0, 0.0)).norm() < 1e-6);
+  CHECK(result.success());
+}
+
+TEST_CASE("a door trial refuses a bad configuration, naming the field") {
+  Simulation sim = door_scene(1);
+  const auto refused = [&sim](DoorTrialConfig config, const std::string& field) {
+    INFO(field);
+    REQUIRE_THROWS_AS(vamm::sim::run_door_trial(sim, config), vamm::Error);
+    REQUIRE_THROWS_WITH(vamm::sim::run_door_trial(sim, config), Catch::Contains(field));
+  };
+  DoorTrialConfig config = DoorTrialConfig::paper();
+  config.duration_limit = -1.0;
+  refused(config, "duration_limit = -1");
+  config = DoorTrialConfig::paper();
+  config.tare_duration = std::nan("");
+  refused(config, "tare_duration");
+  config = DoorTrialConfig::paper();
+  config.mapped_obstacles[0].half_extents.x() = 0.0;
+  refused(config, "mapped_obstacles");
+  config = DoorTrialConfig::paper();
+  config.perception_offset.y() = INFINITY;
+  refused(config, "perception_offset");
+  config = DoorTrialConfig::paper();
+  config.ee_tracking_gain = 0.0;
+  refused(config, "ee_tracking_gain = 0");
+  config = DoorTrialConfig::paper();
+  config.sequencer.grasp_timeout = 0.5;  // shorter than the gripper's closing time
+  refused(config, "grasp_timeout = 0.5");
+  config = DoorTrialConfig::paper();
+  config.planned_door.lever_axis_distance = 2.0;  // beyond the panel
+  refused(config, "lever_axis_distance = 2");
+  config = DoorTrialConfig::paper();
+  config.success_door_angle = 0.0;
+  refused(config, "success_door_angle");
+  // A box mapped on the robot's start: no base path, named as the map's fault.
+  config = DoorTrialConfig::paper();
+  config.mapped_obstacles[0].center = Eigen::Vector2d::Zero();
+  refused(config, "mapped_obstacles");
+}

@@ -1,0 +1,129 @@
+"""The door trial in C++ (vamm.sim.run_door_trial) against the Python one (vamm.experiments.door.trial):
+two independent implementations of the same sequencer loop (phases A-E, the perception carry during B,
+the tare, the gripper closing in C) on the same seed and layout must reach the same verdict, door angle and peak
+forces; and the C++ trial meets Table 5's success criteria on its own log."""
+
+import numpy as np
+import pytest
+
+vamm = pytest.importorskip("vamm")
+vsim = pytest.importorskip("vamm.sim")
+from vamm.experiments import config as experiment_config  # noqa: E402
+from vamm.experiments import door  # noqa: E402
+
+SEED = 7
+INDEX = 0  # scenario 1
+LAW = "variable"
+
+# Agreement bounds. The two loops run the same equations in the same order; they differ only in the
+# floating-point summation order of fixed- and dynamic-size Eigen products (the Python controller's chain
+# has a dynamic size, the C++ one a fixed one), and with the gripper closing at rest in C no event
+# depends on a tolerance test at speed: measured, door angle and peaks agree to 1e-11. The bounds are
+# far above that and far below what a logic difference makes (a phase, the tare or the perception blend
+# off by one cycle moves them by more than 1e-4): door angle 1e-6 rad, peak force and torque of the
+# door manipulation (phases D-E) 1e-5 relative, the trial's length within half a cycle.
+DOOR_ANGLE_TOLERANCE_RAD = 1e-6
+PEAK_RELATIVE_TOLERANCE = 1e-5
+DURATION_TOLERANCE_S = 0.0005
+
+
+def cpp_config(cfg, index, seed, law):
+    """The C++ trial's configuration and scene from the experiment's configuration, with the random
+    draws door.trial() makes from the same seed, in the same order (box, map, then perception)."""
+    dc = cfg["door"]
+    assert dc["base_rows"] == [0, 1, 2], "the C++ trial holds x, y and theta of the base"
+    rng = np.random.default_rng(seed)
+    true_box, mapped_box = door.layout(cfg, index, rng)
+    planned = door.estimated_door_parameters(cfg)
+    observed = vamm.Door().grasp_position(0.0, 0.0) + rng.normal(0.0, dc["perception_sigma_m"], 3)
+    size = dc["obstacle_size_m"]
+    config = vsim.DoorTrialConfig()
+    config.planned_door = planned
+    config.perception_offset = observed - vamm.Door(planned).grasp_position(0.0, 0.0)
+    config.mapped_obstacles = [vamm.GroundBox(mapped_box, [size / 2.0, size / 2.0])]
+    sequencer = vamm.DoorSequencerParameters()
+    trajectory = sequencer.trajectory
+    trajectory.swing_angle = np.radians(dc["swing_angle_deg"])
+    sequencer.trajectory = trajectory
+    sequencer.base_follow_fraction = dc["base_follow_fraction"]
+    config.sequencer = sequencer
+    config.law = {"fixed": vsim.DoorTrialLaw.FIXED, "variable": vsim.DoorTrialLaw.VARIABLE,
+                  "energy_tank": vsim.DoorTrialLaw.TANK}[law]
+    config.ee_tracking_gain = dc["ee_tracking_gain"]
+    config.base_tracking_gain = dc["base_tracking_gain"]
+    config.wheel_rim_speed_limit = cfg["common"]["wheel_rim_speed_limit_m_s"]
+    config.base_hinge_offset = dc["base_hinge_offset_m"]
+    config.grasp_in_phase_c = True  # door.trial() closes the gripper in C, at rest
+    config.duration_limit = dc["duration_limit_s"]
+    config.success_door_angle = np.radians(dc["success_door_angle_deg"])
+    scene = vsim.SceneSpec.door_opening()
+    scene.obstacles = [vsim.BoxObstacle(x=true_box[0], y=true_box[1], yaw=0.0, length=size, width=size,
+                                        height=dc["obstacle_height_m"])]
+    return config, scene
+
+
+def as_door_log(result):
+    """The C++ log under door.py's keys, so that door.metrics() measures both trials the same way."""
+    column = lambda a: np.asarray(a, dtype=float).reshape(-1, 1)  # noqa: E731
+    return {"t": column(result["time"]), "phase": column(result["phase"]),
+            "base_ref": result["base_reference"], "base": result["q"][:, :3],
+            "true": result["true_wrench"], "estimated": result["estimated_wrench"] - result["tare"],
+            "door": column(result["door_angle"]), "clearance": column(result["clearance"])}
+
+
+@pytest.fixture(scope="module")
+def trials():
+    cfg = experiment_config.CONFIG
+    config, scene = cpp_config(cfg, INDEX, SEED, LAW)
+    sim = vsim.load(scene, seed=SEED)
+    cpp = vsim.run_door_trial(sim, config)
+    python = door.trial({"config": cfg, "index": INDEX, "law": LAW, "seed": SEED, "name": "scenario1",
+                         "trial": 0})
+    return cfg, cpp, python
+
+
+def test_the_cpp_trial_meets_the_success_criteria(trials):
+    cfg, cpp, _ = trials
+    assert cpp["status"] == vamm.Status.OK and not cpp["diverged"], cpp["message"]
+    assert cpp["final_phase"] == vamm.DoorPhase.DONE
+    phase = cpp["phase"].astype(int)
+    assert np.all(np.diff(phase) >= 0) and set(phase) == {1, 2, 3, 4, 5}  # A-E, in order
+    assert cpp["grasped"].max() == 1.0  # the weld engaged
+    assert cpp["latched"].min() == 0.0  # the latch let go
+    assert cpp["door_angle"].max() >= np.radians(cfg["door"]["success_door_angle_deg"])
+    assert cpp["clearance"].min() > 0.0  # the base never touched the box
+    assert cpp["grasped_seen"] and cpp["latch_released"] and cpp["success"]
+    # Once engaged, the grasp holds to the end: the door was pushed open by the lever held in the gripper.
+    grasped = cpp["grasped"] == 1.0
+    assert np.all(np.diff(grasped.astype(int)) >= 0)
+
+
+def test_cpp_and_python_door_trials_agree(trials):
+    cfg, cpp, python = trials
+    cpp_metrics = door.metrics(as_door_log(cpp), cfg)
+    py_metrics = python["metrics"]
+    assert python["success"] and cpp["success"]
+    assert abs(cpp_metrics["door_angle_rad"] - py_metrics["door_angle_rad"]) < DOOR_ANGLE_TOLERANCE_RAD
+    for key in ("peak_ee_force_n", "peak_ee_torque_nm"):
+        assert cpp_metrics[key] == pytest.approx(py_metrics[key], rel=PEAK_RELATIVE_TOLERANCE), key
+    assert abs(cpp_metrics["duration_s"] - py_metrics["duration_s"]) < DURATION_TOLERANCE_S
+    # The same plan: both base paths pass the same waypoints (the same mapped box, the same start).
+    np.testing.assert_allclose(cpp["planned_path"], python["log"]["planned_path"], atol=1e-12)
+    # And the same tare: the mean estimate over the same 0.15 s at rest, the same noise stream.
+    np.testing.assert_allclose(cpp["tare"], python["log"]["tare"], atol=1e-9)
+
+
+def test_a_bad_door_trial_configuration_is_refused_naming_the_field():
+    config = vsim.DoorTrialConfig.paper()
+    sim = vsim.load("door", seed=1)
+    config.duration_limit = -2.0
+    with pytest.raises(ValueError, match="duration_limit = -2"):
+        vsim.run_door_trial(sim, config)
+    config = vsim.DoorTrialConfig.paper()
+    config.mapped_obstacles = [vamm.GroundBox([0.0, 0.0], [0.15, 0.15])]  # on the robot's start
+    with pytest.raises(ValueError, match="mapped_obstacles"):
+        vsim.run_door_trial(sim, config)
+    config = vsim.DoorTrialConfig.paper()
+    config.tare_duration = float("nan")
+    with pytest.raises(ValueError, match="tare_duration"):
+        config.validate()
