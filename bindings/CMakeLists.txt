@@ -2,7 +2,22 @@
 # in a plain CMake build the interpreter on PATH is used (PYBIND11_FINDPYTHON avoids a wrong pick).
 set(PYBIND11_FINDPYTHON ON)
 find_package(Python 3.8 COMPONENTS Interpreter Development.Module REQUIRED)
-find_package(pybind11 CONFIG REQUIRED)
+# numpy 2 needs pybind11 >= 2.12: with older casters (Debian bookworm's 2.10) every call that takes an
+# array dereferences a null pointer. Prefer the pybind11 installed for the interpreter we build for.
+if(NOT pybind11_DIR OR pybind11_DIR MATCHES "NOTFOUND")
+  execute_process(COMMAND ${Python_EXECUTABLE} -m pybind11 --cmakedir OUTPUT_VARIABLE VAMM_PIP_PYBIND11
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(VAMM_PIP_PYBIND11)
+    set(pybind11_DIR ${VAMM_PIP_PYBIND11} CACHE PATH "pybind11's CMake package" FORCE)
+  endif()
+endif()
+find_package(pybind11 2.12 CONFIG)
+if(NOT pybind11_FOUND)
+  message(FATAL_ERROR "vamm's Python module needs pybind11 >= 2.12 (numpy 2); considered versions "
+                      "'${pybind11_CONSIDERED_VERSIONS}' in '${pybind11_CONSIDERED_CONFIGS}'. "
+                      "`${Python_EXECUTABLE} -m pip install "
+                      "pybind11` (tests/requirements.txt pins it), or pass -Dpybind11_DIR=<its cmakedir>.")
+endif()
 
 # One src/bind_<concept>.cpp per core header, each defining vamm::python::bind_<concept>(module);
 # bind_all.cpp, generated here, calls them lowest layer first (a type must be registered before another
