@@ -139,13 +139,24 @@ class Chain {
     for (int i = 0; i < count_; ++i) {
       const Joint& joint = joints_[index(i)];
       pose = pose * joint.origin;
-      axes_.col(i).noalias() = pose.linear().lazyProduct(joint.axis);
-      if (joint.type == JointType::Revolute) {
+      if (z_axis_[index(i)]) {
+        // Revolute about the frame's own z (every Gen3 joint): R Rz(q) turns only the first two columns,
+        // and the axis is the third; 12 multiply-adds instead of an axis-angle matrix and a 3x3 product.
+        axes_.col(i) = pose.linear().col(2);
+        const Scalar c = std::cos(q(i));
+        const Scalar s = std::sin(q(i));
+        const Vector3 x = pose.linear().col(0);
+        const Vector3 y = pose.linear().col(1);
+        pose.linear().col(0) = c * x + s * y;
+        pose.linear().col(1) = c * y - s * x;
+      } else if (joint.type == JointType::Revolute) {
+        axes_.col(i).noalias() = pose.linear().lazyProduct(joint.axis);
         // Through a temporary: a lazy product must not write into one of its own operands.
         const Eigen::Matrix<Scalar, 3, 3> rotated =
             pose.linear().lazyProduct(Eigen::AngleAxis<Scalar>(q(i), joint.axis).toRotationMatrix());
         pose.linear() = rotated;
       } else {
+        axes_.col(i).noalias() = pose.linear().lazyProduct(joint.axis);
         pose.translation() += axes_.col(i) * q(i);
       }
       points_.col(i) = pose.translation();
@@ -172,6 +183,8 @@ class Chain {
   void allocate() {
     detail::kinematics_resize(joints_, count_);
     detail::kinematics_resize(frames_, count_);
+    detail::kinematics_resize(z_axis_, count_);
+    for (int i = 0; i < count_; ++i) z_axis_[index(i)] = 0;
     axes_.setZero(3, count_);
     points_.setZero(3, count_);
     jacobian_.setZero(6, count_);
@@ -207,6 +220,7 @@ class Chain {
     for (int i = 0; i < count_; ++i) {
       Joint& joint = joints_[index(i)];
       joint.axis.normalize();
+      z_axis_[index(i)] = joint.type == JointType::Revolute && joint.axis == Vector3::UnitZ();
       lower_(i) = joint.lower;
       upper_(i) = joint.upper;
       velocity_(i) = joint.velocity_limit;
@@ -235,6 +249,7 @@ class Chain {
   Validation validation_;
   JointVector lower_, upper_, velocity_, effort_;
   detail::KinematicsList<Transform, Joints_> frames_;
+  detail::KinematicsList<std::uint8_t, Joints_> z_axis_;  // revolute about the joint frame's exact z
   Eigen::Matrix<Scalar, 3, Joints_> axes_, points_;
   Jacobian jacobian_;
   JointVector positions_;

@@ -170,6 +170,8 @@ class Controller {
     if (!q.allFinite() || !f_ext.allFinite() || !ee_reference.is_finite() ||
         !ee_reference_twist.allFinite() || !base_reference.allFinite() || !base_reference_rate.allFinite())
       return Status::NonFiniteInput;
+    if (!representable(q, f_ext, ee_reference, ee_reference_twist, base_reference, base_reference_rate))
+      return Status::NumericalFailure;
 
     Status status = model_.update(q);
     if (ok(status)) status = admittance_.step(ee_reference, ee_reference_twist, f_ext, dt);
@@ -205,6 +207,27 @@ class Controller {
   const Admittance<GainLaw>& admittance() const noexcept { return admittance_; }
 
  private:
+  // Finite inputs whose squared norm overflows (any coefficient beyond about 1e154: a twist of 1e300,
+  // a wrench or a pose far beyond anything physical) would overflow the products of the cycle (the
+  // admittance's energies, eq. 9's gains, the Gram matrices of eq. 5) or pass as a huge finite task
+  // velocity that the velocity limits merely clip. They are refused before anything changes.
+  template <typename DerivedQ, typename DerivedB, typename DerivedBr>
+  static bool representable(const Eigen::MatrixBase<DerivedQ>& q, const Wrench<Scalar>& f_ext,
+                            const Pose<Scalar>& ee_reference, const Twist<Scalar>& ee_reference_twist,
+                            const Eigen::MatrixBase<DerivedB>& base_reference,
+                            const Eigen::MatrixBase<DerivedBr>& base_reference_rate) noexcept {
+    const Scalar squares[] = {q.squaredNorm(),
+                              f_ext.squaredNorm(),
+                              ee_reference.position.squaredNorm(),
+                              ee_reference.orientation.coeffs().squaredNorm(),
+                              ee_reference_twist.squaredNorm(),
+                              base_reference.squaredNorm(),
+                              base_reference_rate.squaredNorm()};
+    for (const Scalar square : squares)
+      if (!std::isfinite(square)) return false;
+    return true;
+  }
+
   static typename Resolution::Config resolution_config(const Model& model, const Config& config) {
     typename Resolution::Config resolution(model.inputs());
     resolution.ee_damping = config.ee_damping;

@@ -17,6 +17,7 @@
 #include <limits>
 
 #include "vamm/detail/dls.hpp"
+#include "vamm/detail/finite.hpp"
 #include "vamm/error.hpp"
 #include "vamm/status.hpp"
 
@@ -61,6 +62,12 @@ struct LevelReport {
 // An N-level priority stack over Inputs_ joint/wheel inputs (fixed or Eigen::Dynamic). clear(), then
 // push() the levels from the highest priority down, then limit_velocity(); velocity() is the result.
 // Each push is heap-free for fixed sizes (the level's row count comes from the Jacobian's type).
+//
+// The projector is kept factored: N_k = N_{k-1} (I - A_k^+ A_k) = N_{k-1} - P_k A_k with
+// P_k = N_{k-1} A_k^+, so N_k = E - sum_j P_j A_j over the levels j not yet folded into the explicit
+// matrix E (E = I until then). A level then costs products with its own rows (J_k P_j is n_k x n_j)
+// instead of the three inputs x inputs products that an explicit N needs per level; N itself is formed
+// only when null_projector() asks for it. Levels of more than kFactorRows rows are folded into E.
 template <typename Scalar_, int Inputs_, int MaxLevels_ = 4>
 class TaskStack {
  public:
@@ -72,14 +79,30 @@ class TaskStack {
 
   explicit TaskStack(Eigen::Index inputs = Inputs_ == Eigen::Dynamic ? 0 : Inputs_)
       : velocity_(Velocity::Zero(inputs)),
+        explicit_projector_(Projector::Identity(inputs, inputs)),
         null_projector_(Projector::Identity(inputs, inputs)),
-        contributions_(Contributions::Zero(inputs, MaxLevels_)) {}
+        contributions_(Contributions::Zero(inputs, MaxLevels_)) {
+    for (int k = 0; k < MaxLevels_; ++k) {
+      factor_pinv_[k].setZero(inputs, kFactorRows);
+      factor_task_[k].setZero(kFactorRows, inputs);
+    }
+  }
 
   Eigen::Index inputs() const noexcept { return velocity_.size(); }
   int levels() const noexcept { return levels_; }
   const Velocity& velocity() const noexcept { return velocity_; }
-  // N_k after the last push: the projector into the null space of every level pushed so far.
-  const Projector& null_projector() const noexcept { return null_projector_; }
+  // N_k after the last push: the projector into the null space of every level pushed so far. Formed
+  // here from its factors on the first call after a push (so a const stack is not shared between
+  // threads while it is formed).
+  const Projector& null_projector() const noexcept {
+    if (!projector_current_) {
+      null_projector_ = explicit_projector_;
+      for (int j = 0; j < factors_; ++j)
+        null_projector_.noalias() -= factor_pinv_[j].lazyProduct(factor_task_[j]);
+      projector_current_ = true;
+    }
+    return null_projector_;
+  }
   const LevelReport<Scalar>& report(int level) const noexcept { return reports_[level]; }
   bool velocity_limited() const noexcept {
     for (int k = 0; k < levels_; ++k)
@@ -89,7 +112,10 @@ class TaskStack {
 
   void clear() noexcept {
     velocity_.setZero();
-    null_projector_.setIdentity();
+    if (!explicit_identity_) explicit_projector_.setIdentity();
+    explicit_identity_ = true;
+    factors_ = 0;
+    projector_current_ = false;
     contributions_.setZero();
     levels_ = 0;
   }
@@ -109,57 +135,111 @@ class TaskStack {
     using Residual = detail::PlainMatrix<Scalar, kRows, 1, kMaxRows, 1>;
 
     if (levels_ >= MaxLevels_) return Status::InvalidConfiguration;
-    if (!jacobian.allFinite() || !task_velocity.allFinite()) return Status::NonFiniteInput;
+    if (!detail::all_finite(jacobian) || !detail::all_finite(task_velocity)) return Status::NonFiniteInput;
 
-    const Projected projected = jacobian.lazyProduct(null_projector_);
+    Projected projected(jacobian.rows(), inputs());  // A_k = J_k N_{k-1}
+    project_rows(jacobian, projected);
     Inverse pinv = Inverse::Zero(inputs(), jacobian.rows());
     detail::DampingOutcome<Scalar> outcome;
     if (!detail::damped_pseudo_inverse(projected, damping.threshold, damping.max_damping, pinv, outcome))
       return Status::NumericalFailure;
 
     const Residual residual = task_velocity - jacobian.lazyProduct(velocity_);
-    const Inverse projected_pinv = null_projector_.lazyProduct(pinv);  // N_{k-1} A_k^+
+    Inverse projected_pinv(inputs(), jacobian.rows());  // P_k = N_{k-1} A_k^+
+    project_columns(pinv, projected_pinv);
     const Velocity contribution = projected_pinv.lazyProduct(residual);
     // Finite but huge inputs (|J| ~ 1e300) overflow the Gram matrix into Inf and then NaN: refuse them
     // before any state changes, so that no garbage command ever leaves the stack.
-    if (!contribution.allFinite() || !projected_pinv.allFinite() || !projected.allFinite())
+    if (!detail::all_finite(contribution) || !detail::all_finite(projected_pinv) ||
+        !detail::all_finite(projected))
       return Status::NumericalFailure;
     contributions_.col(levels_) = contribution;
     velocity_ += contribution;
-    null_projector_ -= projected_pinv.lazyProduct(projected);
+    add_factor(projected_pinv, projected);
     reports_[levels_] = LevelReport<Scalar>{outcome.sigma_min, outcome.damping, Scalar(1)};
     ++levels_;
     return Status::Ok;
   }
 
-  // Scales the levels' contributions so that |v_i| <= limits_i (+inf: unlimited). The lowest level
-  // yields first: level k is scaled below 1 only once every level below it is at 0, and the top level,
-  // if it must yield too, is scaled as a whole, so the direction of every task that keeps a nonzero
-  // scale is kept (lower levels act in the null space of higher ones). Returns true if it scaled.
+  // Scales the levels' contributions so that |v_i| <= limits_i (+inf: unlimited), from the top: each
+  // level keeps the largest scale in [0, 1] for which the sum of the levels above it and its own scaled
+  // contribution stays within the limits. A lower level therefore yields first (it only gets the room
+  // that the levels above leave), every task with a nonzero scale keeps its direction (lower levels act
+  // in the null space of higher ones), and the scales are continuous functions of the contributions:
+  // when the top level alone reaches a limit, the level below keeps whatever room remains instead of
+  // dropping to zero, which would make the command jump by that level's whole contribution.
+  // Returns true if it scaled.
   template <typename DerivedL>
   bool limit_velocity(const Eigen::MatrixBase<DerivedL>& limits) noexcept {
     if (within(velocity_, limits)) return false;
-    for (int k = levels_ - 1; k >= 0; --k) {
-      const Velocity above = sum_of_levels_above(k);
-      const bool last = k == 0 || within(above, limits);
-      const Scalar scale = last ? largest_feasible_scale(above, contributions_.col(k), limits) : Scalar(0);
+    Velocity sum = Velocity::Zero(inputs());
+    for (int k = 0; k < levels_; ++k) {
+      const Scalar scale = largest_feasible_scale(sum, contributions_.col(k), limits);
       reports_[k].scale = scale;
-      if (last) {
-        // The clamp only removes the rounding of the scale at the limit that it reaches.
-        velocity_ = (above + scale * contributions_.col(k)).cwiseMax(-limits).cwiseMin(limits);
-        return true;
-      }
+      sum += scale * contributions_.col(k);
     }
+    // The clamp only removes the rounding of the scales at the limits that they reach.
+    velocity_ = sum.cwiseMax(-limits).cwiseMin(limits);
     return true;
   }
 
  private:
   using Contributions = Eigen::Matrix<Scalar, Inputs_, MaxLevels_>;
+  // Levels of up to 6 rows (a full EE pose) are kept as factors, zero-padded to 6 rows: the padding
+  // adds exact zeros, and fixed sizes keep the products unrolled.
+  static constexpr int kFactorRows = 6;
+  using FactorPinv = Eigen::Matrix<Scalar, Inputs_, kFactorRows>;
+  using FactorTask = Eigen::Matrix<Scalar, kFactorRows, Inputs_>;
 
-  Velocity sum_of_levels_above(int level) const noexcept {
-    Velocity sum = Velocity::Zero(inputs());
-    for (int k = 0; k < level; ++k) sum += contributions_.col(k);
-    return sum;
+  // out = J N_{k-1} = J E - sum_j (J P_j) A_j.
+  template <typename DerivedJ, typename DerivedOut>
+  void project_rows(const Eigen::MatrixBase<DerivedJ>& jacobian, DerivedOut& out) const noexcept {
+    using Coupling = detail::PlainMatrix<Scalar, DerivedJ::RowsAtCompileTime, kFactorRows,
+                                         DerivedJ::MaxRowsAtCompileTime, kFactorRows>;
+    if (explicit_identity_)
+      out = jacobian;
+    else
+      out.noalias() = jacobian.lazyProduct(explicit_projector_);
+    for (int j = 0; j < factors_; ++j) {
+      const Coupling coupling = jacobian.lazyProduct(factor_pinv_[j]);
+      out.noalias() -= coupling.lazyProduct(factor_task_[j]);
+    }
+  }
+
+  // out = N_{k-1} M = E M - sum_j P_j (A_j M), for M with one row per input.
+  template <typename DerivedM, typename DerivedOut>
+  void project_columns(const DerivedM& m, DerivedOut& out) const noexcept {
+    using Coupling = detail::PlainMatrix<Scalar, kFactorRows, DerivedM::ColsAtCompileTime, kFactorRows,
+                                         DerivedM::MaxColsAtCompileTime>;
+    if (explicit_identity_)
+      out = m;
+    else
+      out.noalias() = explicit_projector_.lazyProduct(m);
+    for (int j = 0; j < factors_; ++j) {
+      const Coupling coupling = factor_task_[j].lazyProduct(m);
+      out.noalias() -= factor_pinv_[j].lazyProduct(coupling);
+    }
+  }
+
+  // Records N_k = N_{k-1} - P_k A_k: as a factor when the level has at most kFactorRows rows, else
+  // by folding every factor and this level into E.
+  template <typename DerivedP, typename DerivedA>
+  void add_factor(const DerivedP& projected_pinv, const DerivedA& projected) noexcept {
+    constexpr int kRows = DerivedA::RowsAtCompileTime;
+    projector_current_ = false;
+    if constexpr (kRows != Eigen::Dynamic && kRows <= kFactorRows) {
+      factor_pinv_[factors_].template leftCols<kRows>() = projected_pinv;
+      factor_pinv_[factors_].template rightCols<kFactorRows - kRows>().setZero();
+      factor_task_[factors_].template topRows<kRows>() = projected;
+      factor_task_[factors_].template bottomRows<kFactorRows - kRows>().setZero();
+      ++factors_;
+    } else {
+      for (int j = 0; j < factors_; ++j)
+        explicit_projector_.noalias() -= factor_pinv_[j].lazyProduct(factor_task_[j]);
+      factors_ = 0;
+      explicit_projector_.noalias() -= projected_pinv.lazyProduct(projected);
+      explicit_identity_ = false;
+    }
   }
 
   template <typename DerivedV, typename DerivedL>
@@ -169,7 +249,8 @@ class TaskStack {
   }
 
   // Largest s in [0, 1] with |base + s step| <= limits, given |base| <= limits: each row bounds s from
-  // above by the distance to the limit on the side step moves towards.
+  // above by the distance to the limit on the side step moves towards. A row at its limit with step
+  // pointing back inside does not bound s (its room is up to twice the limit).
   template <typename DerivedB, typename DerivedS, typename DerivedL>
   static Scalar largest_feasible_scale(const Eigen::MatrixBase<DerivedB>& base,
                                        const Eigen::MatrixBase<DerivedS>& step,
@@ -184,20 +265,32 @@ class TaskStack {
   }
 
   Velocity velocity_;
-  Projector null_projector_;
+  Projector explicit_projector_;         // E: the levels folded so far (identity while none is)
+  mutable Projector null_projector_;     // E - sum_j P_j A_j, formed on demand
+  mutable bool projector_current_ = false;
+  bool explicit_identity_ = true;
+  int factors_ = 0;
+  FactorPinv factor_pinv_[MaxLevels_];  // P_j, zero columns beyond the level's rows
+  FactorTask factor_task_[MaxLevels_];  // A_j, zero rows beyond the level's rows
   Contributions contributions_;
   LevelReport<Scalar> reports_[MaxLevels_] = {};
   int levels_ = 0;
 };
 
-// Default damping of the EE level (J of eq. 1, rows [v; w]). Away from arm singularities the Gen3 WMM's
-// smallest singular value is 0.05-0.1; at the arm's elbow stretch only the base still moves the EE
-// radially and it falls to about 0.27 r (r the wheel radius, in wheel rad/s units: 0.021 on a 0.076 m
-// wheel, 0.013 on a 0.0475 m one). The threshold 0.01 stays below that, so the EE task is not damped
-// while the base can still carry it; lambda_max = 0.05 bounds |v| by |x'_e| / (2 lambda) = 10 |x'_e|.
+// Default damping of the EE level (J of eq. 1, rows [v; w]), from the Gen3's joint speed bound. Under the
+// law of eq. 5 with threshold = lambda_max the gain |v| / |x'_e| of the damped pseudo-inverse never
+// exceeds 1 / lambda_max: 1 / sigma <= 1 / threshold above the threshold, and below it
+// sigma / (sigma^2 + lambda^2) = sigma / lambda_max^2 <= 1 / lambda_max, since sigma^2 + lambda^2 =
+// lambda_max^2 there; the damped-least-squares bound |v| <= |x'_e| / (2 lambda) holds wherever damping acts.
+// lambda_max = 0.05 caps the gain at 20, so a task speed of 0.06 (m/s and rad/s) stays within 1.22 rad/s,
+// the Gen3's smallest joint speed limit (joints 5-7), before the limits have to scale anything. The WMM's
+// smallest singular value is 0.10-0.15 at regular poses (the paper's q0, the benchmark pose), which stay
+// undamped and exact; it falls to 0.024 at the elbow stretch and 0.033 at the wrist and shoulder
+// alignments, where the former threshold of 0.01 left the gain at 1 / sigma = 30-40 and joint speeds
+// reached 22 rad/s before damping acted.
 template <typename Scalar_>
 constexpr AdaptiveDamping<Scalar_> default_ee_damping() noexcept {
-  return {Scalar_(0.01), Scalar_(0.05)};
+  return {Scalar_(0.05), Scalar_(0.05)};
 }
 
 // Default damping of the base level (J_b N, eq. 5). J_b = [G_b, 0] scales with the wheel radius (|row| =
@@ -273,8 +366,8 @@ class PrioritizedResolution {
     result_.velocity.setZero();
     if (!validation_) return Status::InvalidConfiguration;
     // All inputs first, so that a NaN is reported as such even when the EE level would fail anyway.
-    if (!jacobian.allFinite() || !base_jacobian.allFinite() || !ee_velocity.allFinite() ||
-        !base_velocity.allFinite())
+    if (!detail::all_finite(jacobian) || !detail::all_finite(base_jacobian) ||
+        !detail::all_finite(ee_velocity) || !detail::all_finite(base_velocity))
       return Status::NonFiniteInput;
     stack_.clear();
     Status status = stack_.push(jacobian, ee_velocity, config_.ee_damping);

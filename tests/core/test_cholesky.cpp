@@ -54,3 +54,19 @@ TEST_CASE("float factors agree with the double ones to float round-off") {
   // is below 1e4, so 1e-3 relative is float's 6e-8 epsilon times a generous growth factor.
   CHECK((lf - ld).norm() <= 1e-3 * ld.norm());
 }
+
+TEMPLATE_TEST_CASE_SIG("the inverse matches Eigen's LLT solve of the identity and is exactly symmetric", "",
+                       ((int N), N), 1, 2, 3, 6) {
+  using Matrix = Eigen::Matrix<double, N, N>;
+  for (int seed = 1; seed <= 20; ++seed) {
+    const Matrix a = random_spd<N>(seed);
+    const vamm::detail::Cholesky<Matrix> factor(a);
+    REQUIRE(factor.ok());
+    Matrix inverse;
+    factor.inverse(inverse);
+    const Matrix reference = Eigen::LLT<Matrix>(a).solve(Matrix::Identity());
+    CHECK((inverse - reference).norm() <= 1e-10 * reference.norm());
+    CHECK((a * inverse - Matrix::Identity()).norm() <= 1e-9 * a.norm() * reference.norm());
+    CHECK(inverse == inverse.transpose());
+  }
+}

@@ -284,7 +284,8 @@ TEST_CASE("velocity limits: the base task yields first and the EE direction is k
     CHECK((result.velocity - (primary_only + result.base.scale * (unlimited - primary_only))).norm() < 1e-9);
   }
   SECTION(
-      "the EE command alone is too fast: the base yields entirely, the EE is scaled along its direction") {
+      "the EE command alone is too fast: the EE is scaled along its direction, the base keeps what room "
+      "is left") {
     Vector11 limits = Vector11::Constant(10.0);
     limits(6) = 0.5 * std::abs(primary_only(6));
     Resolution::Config config = undamped_config();
@@ -292,10 +293,18 @@ TEST_CASE("velocity limits: the base task yields first and the EE direction is k
     Resolution resolution{config};
     REQUIRE(resolution.solve(j, jb, xe, xb) == vamm::Status::Ok);
     const auto& result = resolution.result();
-    CHECK(result.base.scale == 0.0);
     CHECK(result.ee.scale == Approx(0.5));
     CHECK((result.velocity.array().abs() <= limits.array() * (1 + 1e-12)).all());
     CHECK((j * result.velocity - result.ee.scale * xe).norm() < 1e-9);
+    // v = s_1 J^+ x_e + s_2 c_2 with c_2 the base level's unscaled contribution, and s_2 the largest
+    // feasible: 1, or a row at its limit that c_2 pushes outwards.
+    const Vector11 base = unlimited - primary_only;
+    CHECK((result.velocity - (result.ee.scale * primary_only + result.base.scale * base)).norm() < 1e-9);
+    bool blocked = result.base.scale == 1.0;
+    for (int i = 0; i < kInputs; ++i)
+      blocked = blocked || (std::abs(std::abs(result.velocity(i)) - limits(i)) < 1e-12 * limits(i) &&
+                            result.velocity(i) * base(i) > 0);
+    CHECK(blocked);
   }
 }
 

@@ -32,11 +32,12 @@ class Cholesky {
       for (Eigen::Index k = 0; k < j; ++k) pivot -= lower_(j, k) * lower_(j, k);
       if (!(pivot > Scalar(0)) || !std::isfinite(pivot)) return false;
       const Scalar diagonal = std::sqrt(pivot);
+      const Scalar reciprocal = Scalar(1) / diagonal;  // one division per column, not per entry
       lower_(j, j) = diagonal;
       for (Eigen::Index i = j + 1; i < n; ++i) {
         Scalar sum = lower_(i, j);
         for (Eigen::Index k = 0; k < j; ++k) sum -= lower_(i, k) * lower_(j, k);
-        lower_(i, j) = sum / diagonal;
+        lower_(i, j) = sum * reciprocal;
       }
     }
     ok_ = true;
@@ -59,6 +60,30 @@ class Cholesky {
         Scalar sum = b(i, c);
         for (Eigen::Index k = i + 1; k < n; ++k) sum -= lower_(k, i) * b(k, c);
         b(i, c) = sum / lower_(i, i);
+      }
+    }
+  }
+
+  // A^-1 = L^-T L^-1, formed from the triangular inverse: about n^3/3 multiply-adds and n divisions,
+  // against n^3 and n^2 divisions for solve_in_place on the identity; exactly symmetric.
+  template <typename Derived>
+  void inverse(Eigen::MatrixBase<Derived>& out) const noexcept {
+    const Eigen::Index n = lower_.rows();
+    Matrix inverse_lower = lower_;  // L^-1 in its lower triangle, by forward substitution per column
+    for (Eigen::Index j = 0; j < n; ++j) inverse_lower(j, j) = Scalar(1) / lower_(j, j);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      for (Eigen::Index i = j + 1; i < n; ++i) {
+        Scalar sum = Scalar(0);
+        for (Eigen::Index k = j; k < i; ++k) sum -= lower_(i, k) * inverse_lower(k, j);
+        inverse_lower(i, j) = sum * inverse_lower(i, i);
+      }
+    }
+    for (Eigen::Index j = 0; j < n; ++j) {
+      for (Eigen::Index i = 0; i <= j; ++i) {
+        Scalar sum = Scalar(0);
+        for (Eigen::Index k = j; k < n; ++k) sum += inverse_lower(k, i) * inverse_lower(k, j);
+        out(i, j) = sum;
+        out(j, i) = sum;
       }
     }
   }

@@ -5,6 +5,7 @@
 // anyway (no SVD, no eigensolver: those reference the heap even for fixed sizes).
 #include <Eigen/Core>
 #include <cmath>
+#include <utility>
 
 #include "vamm/detail/cholesky.hpp"
 
@@ -20,6 +21,35 @@ using PlainMatrix =
 // r^(-1/64) of lambda_min (r^(-1/128) on a singular value: 0.986 for r = 6, 0.995 for r = 2).
 constexpr int kInverseSquarings = 6;
 
+// P <- P^2 * scale for symmetric P: (P^2)(0..j, j) = P(0..j, :) P(:, j) on the upper triangle only,
+// then mirrored, so the result is exactly symmetric and costs about half a full product. For fixed
+// sizes every column is a fixed-size block product (unrolled); dynamic sizes use the same by blocks.
+template <int Column, typename Square>
+void symmetric_square_column(const Square& p, Square& power, typename Square::Scalar scale) noexcept {
+  power.col(Column).template head<Column + 1>().noalias() =
+      scale * p.template topRows<Column + 1>().lazyProduct(p.col(Column));
+  power.row(Column).template head<Column>() = power.col(Column).template head<Column>().transpose();
+}
+
+template <typename Square, int... Columns>
+void symmetric_square_columns(const Square& p, Square& power, typename Square::Scalar scale,
+                              std::integer_sequence<int, Columns...>) noexcept {
+  (symmetric_square_column<Columns>(p, power, scale), ...);
+}
+
+template <typename Square>
+void symmetric_square_scaled(Square& power, typename Square::Scalar scale) noexcept {
+  const Square p = power;
+  if constexpr (Square::RowsAtCompileTime != Eigen::Dynamic) {
+    symmetric_square_columns(p, power, scale, std::make_integer_sequence<int, Square::RowsAtCompileTime>{});
+  } else {
+    for (Eigen::Index j = 0; j < p.cols(); ++j) {
+      power.col(j).head(j + 1).noalias() = scale * p.topRows(j + 1).lazyProduct(p.col(j));
+      power.row(j).head(j) = power.col(j).head(j).transpose();
+    }
+  }
+}
+
 // Lower bound of lambda_min(S) for symmetric positive definite S, from W = S^-1:
 //   r^(-1/k) lambda_min <= tr(W^k)^(-1/k) <= lambda_min,
 // because tr(W^k) = sum_i lambda_i^-k lies between lambda_min^-k and r lambda_min^-k. W^k is formed by
@@ -34,21 +64,19 @@ typename Derived::Scalar smallest_eigenvalue_from_inverse(
                              Derived::MaxRowsAtCompileTime, Derived::MaxColsAtCompileTime>;
   const Scalar trace = inverse.trace();
   if (!(trace > Scalar(0)) || !std::isfinite(trace)) return Scalar(0);
-  Square power = inverse / trace;
-  Scalar inverse_root = trace;  // tr(W^(2^m))^(1/2^m), starting at m = 0
-  Scalar exponent = Scalar(0.5);
+  Square power = inverse * (Scalar(1) / trace);
+  // For symmetric P with tr(P) = 1: tr(P^2) = |P|_F^2 =: f, and tr(W^(2k))^(1/2k) = tr(W^k)^(1/k)
+  // f^(1/2k). So tr(W^64)^(1/64) = tr(W) f_0^(1/2) f_1^(1/4) ... f_5^(1/64), with f_m that of the m-th
+  // normalised square; that product is sqrt(f_0 sqrt(f_1 sqrt(... sqrt(f_5)))), six square roots
+  // instead of six pow() calls. Each f_m lies in [1/r, 1], so nothing under- or overflows.
+  Scalar frobenius2[kInverseSquarings];
   for (int m = 0; m < kInverseSquarings; ++m) {
-    // For symmetric P with tr(P) = 1: tr(P^2) = |P|_F^2, and tr(W^(2k))^(1/2k) = tr(W^k)^(1/k)
-    // tr(P^2)^(1/2k).
-    const Scalar frobenius2 = power.squaredNorm();
-    inverse_root *= std::pow(frobenius2, exponent);
-    exponent *= Scalar(0.5);
-    if (m + 1 < kInverseSquarings) {
-      const Square squared = power.lazyProduct(power);
-      power = squared / frobenius2;
-    }
+    frobenius2[m] = power.squaredNorm();
+    if (m + 1 < kInverseSquarings) symmetric_square_scaled(power, Scalar(1) / frobenius2[m]);
   }
-  return Scalar(1) / inverse_root;
+  Scalar nested = frobenius2[kInverseSquarings - 1];
+  for (int m = kInverseSquarings - 2; m >= 0; --m) nested = frobenius2[m] * std::sqrt(nested);
+  return Scalar(1) / (trace * std::sqrt(nested));
 }
 
 // Adaptive damping of eq. 5 (the classic law of Maciejewski and Klein / Chiaverini): zero while the
@@ -87,7 +115,7 @@ bool damped_pseudo_inverse(const Eigen::MatrixBase<DerivedA>& a, typename Derive
   Gram inverse = Gram::Identity(a.rows(), a.rows());
   Cholesky<Gram> llt(gram);
   const bool regular = llt.ok();
-  if (regular) llt.solve_in_place(inverse);
+  if (regular) llt.inverse(inverse);
   outcome.sigma_min = regular ? std::sqrt(smallest_eigenvalue_from_inverse(inverse)) : Scalar(0);
 
   const Scalar damping2 = adaptive_damping_squared(outcome.sigma_min, threshold, max_damping);
@@ -96,12 +124,15 @@ bool damped_pseudo_inverse(const Eigen::MatrixBase<DerivedA>& a, typename Derive
     Gram damped = gram;
     damped.diagonal().array() += damping2;
     if (!llt.compute(damped)) return false;
-    inverse.setIdentity(a.rows(), a.rows());
-    llt.solve_in_place(inverse);
+    llt.inverse(inverse);
   } else if (!regular) {
     return false;
   }
-  pinv = a.transpose().lazyProduct(inverse);
+  // A^T W as (W A)^T: W A runs down the columns of A, which is how both are stored (the transposed
+  // product would read A across its rows, one coefficient at a time).
+  const PlainMatrix<Scalar, kRows, DerivedA::ColsAtCompileTime, kMaxRows, DerivedA::MaxColsAtCompileTime>
+      weighted = inverse.lazyProduct(a);
+  pinv = weighted.transpose();
   return true;
 }
 

@@ -1,0 +1,203 @@
+// Two properties of the prioritized resolution (eq. 5, 6) near its edges, each against a reference of
+// the test's own (SVD pseudo-inverses, SVD singular values, the affine dependence of the levels on the
+// task speed):
+//   - the velocity limits hand over from one level to the next without a jump: sweeping the EE task
+//     speed alpha across the point where the EE level alone reaches a limit, every step of the command is
+//     within 3 h L, h the step in alpha and L = |a|_inf + |d c_2 / d alpha|_inf the largest slope of the
+//     two levels' unscaled contributions (c_1 = alpha a, c_2 affine in alpha). The factor 3 leaves room
+//     for the slope of the scales themselves (past the handover the base level's scale follows the room
+//     left on the saturated row; the sweeps here reach 1.35 L). Dropping the base level to zero there, as
+//     a "base yields entirely" rule does, jumps by |c_2| instead: more than 100 h L in every sweep.
+//   - the default EE damping keeps the joint velocity within the damped-least-squares bound on the
+//     Gen3 WMM's singular poses (elbow stretch, wrist alignment q6 = 0, shoulder alignment q2 = 0):
+//     |v| <= |x'_e| / (2 lambda) where damping acts, and |v| <= |x'_e| / lambda_max everywhere on the way.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+#include <Eigen/SVD>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "vamm/base.hpp"
+#include "vamm/gen3.hpp"
+#include "vamm/mobile_manipulator.hpp"
+#include "vamm/redundancy.hpp"
+
+namespace {
+
+constexpr int kInputs = 11;
+using Vector11 = Eigen::Matrix<double, kInputs, 1>;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6x11 = Eigen::Matrix<double, 6, kInputs>;
+using Matrix2x11 = Eigen::Matrix<double, 2, kInputs>;
+using Resolution = vamm::PrioritizedResolution<double, kInputs>;
+using Wmm = vamm::MobileManipulator<vamm::MecanumBase<double>, vamm::Chain<double, 7>>;
+using ArmVector = Eigen::Matrix<double, 7, 1>;
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+Eigen::MatrixXd svd_pinv(const Eigen::MatrixXd& a) {
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  Eigen::VectorXd inv = svd.singularValues();
+  const double tol = 1e-12 * std::max(1.0, inv(0));
+  for (Eigen::Index i = 0; i < inv.size(); ++i) inv(i) = inv(i) > tol ? 1.0 / inv(i) : 0.0;
+  return svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
+}
+
+// Eq. 6 by SVD: the EE level's contribution J^+ x_e and the base level's N (J_b N)^+ (x_b - J_b J^+ x_e).
+struct Levels {
+  Vector11 ee, base;
+};
+Levels eq6_levels(const Matrix6x11& j, const Matrix2x11& jb, const Vector6& xe, const Eigen::Vector2d& xb) {
+  const Eigen::MatrixXd j_pinv = svd_pinv(j);
+  const Eigen::MatrixXd n = Eigen::MatrixXd::Identity(kInputs, kInputs) - j_pinv * j;
+  Levels levels;
+  levels.ee = j_pinv * xe;
+  levels.base = svd_pinv(jb * n) * (xb - jb * levels.ee);
+  return levels;
+}
+
+Resolution::Config undamped_config() {
+  Resolution::Config config;
+  config.ee_damping = {0.0, 0.0};
+  config.base_damping = {0.0, 0.0};
+  return config;
+}
+
+}  // namespace
+
+TEST_CASE("the velocity limits hand over from the EE level to the base level without a jump") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int sweeps = 0;
+  for (int trial = 0; trial < 40 && sweeps < 8; ++trial) {
+    Matrix6x11 j;
+    for (Eigen::Index i = 0; i < j.size(); ++i) j(i) = u(rng);
+    Matrix2x11 jb = Matrix2x11::Zero();
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 4; ++c) jb(r, c) = 0.2 * u(rng);
+    Vector6 xe;
+    for (int i = 0; i < 6; ++i) xe(i) = 0.05 * u(rng);
+    const Eigen::Vector2d xb(0.05 * u(rng), 0.05 * u(rng));
+
+    // Per unit alpha: c_1 = alpha a, c_2 = b0 + alpha b1 (eq. 6 is affine in x_e).
+    const Levels at0 = eq6_levels(j, jb, 0.0 * xe, xb);
+    const Levels at1 = eq6_levels(j, jb, xe, xb);
+    const Vector11 a = at1.ee;
+    const Vector11 b1 = at1.base - at0.base;
+    // A row where the base level points back inside when the EE level reaches the limit (alpha = 1):
+    // the case in which the base level still has room, so that dropping it would be a jump.
+    int row = -1;
+    for (int i = 0; i < kInputs; ++i)
+      if (a(i) * at1.base(i) < 0 && std::abs(at1.base(i)) > 0.3 * at1.base.cwiseAbs().maxCoeff() &&
+          std::abs(a(i)) > 0.2 * a.cwiseAbs().maxCoeff())
+        row = i;
+    if (row < 0) continue;
+    ++sweeps;
+
+    Resolution::Config config = undamped_config();
+    config.velocity_limits.setConstant(100.0 * (a.cwiseAbs().maxCoeff() + at1.base.cwiseAbs().maxCoeff() +
+                                               b1.cwiseAbs().maxCoeff()));
+    config.velocity_limits(row) = std::abs(a(row));  // the EE level alone reaches it at alpha = 1
+    Resolution resolution{config};
+
+    const double h = 1e-5;
+    const double slope = a.cwiseAbs().maxCoeff() + b1.cwiseAbs().maxCoeff();
+    double largest_step = 0.0;
+    Vector11 previous = Vector11::Zero();
+    for (int n = 0; n <= 100000; ++n) {
+      const double alpha = 0.5 + n * h;
+      REQUIRE(resolution.solve(j, jb, alpha * xe, xb) == vamm::Status::Ok);
+      const Vector11& v = resolution.result().velocity;
+      REQUIRE((v.array().abs() <= config.velocity_limits.array() * (1 + 1e-12)).all());
+      // The EE task keeps its direction: J v = s_1 alpha x_e (the base level acts in the null space).
+      REQUIRE((j * v - resolution.result().ee.scale * alpha * xe).norm() < 1e-9);
+      if (n > 0) largest_step = std::max(largest_step, (v - previous).cwiseAbs().maxCoeff());
+      previous = v;
+    }
+    INFO("trial " << trial << ", row " << row << ": largest step " << largest_step << ", h L " << h * slope
+                  << ", base contribution at the handover " << at1.base.cwiseAbs().maxCoeff());
+    CHECK(largest_step <= 3 * h * slope);
+    // What a jump would have been: the base level's whole contribution at alpha = 1.
+    CHECK(at1.base.cwiseAbs().maxCoeff() > 100 * h * slope);
+    // Past the handover the base level still acts: it keeps the room the EE level leaves.
+    REQUIRE(resolution.solve(j, jb, 1.01 * xe, xb) == vamm::Status::Ok);
+    CHECK(resolution.result().ee.scale < 1.0);
+    CHECK(resolution.result().base.scale > 0.0);
+  }
+  CHECK(sweeps >= 4);
+}
+
+namespace {
+
+Wmm make_wmm() {
+  return Wmm(vamm::MecanumBase<double>(0.0759, 0.319, 0.2755), vamm::gen3_chain<double>(),
+             vamm::mount_from_xyz_yaw<double>(0.1, 0.0, 0.3, 0.0));
+}
+
+struct SingularPose {
+  const char* name;
+  ArmVector regular, singular;
+};
+
+std::vector<SingularPose> singular_poses() {
+  ArmVector stretch_from, stretch_to, wrist_from, wrist_to, shoulder_from, shoulder_to;
+  stretch_from << 0.0, 0.7, 0.0, 60 * kDegree, 0.0, 0.5, 0.0;
+  stretch_to << 0.0, 0.7, 0.0, 0.0, 0.0, 0.5, 0.0;
+  wrist_from << 0, 0, 0, 53 * kDegree, 0, 37 * kDegree, 0;
+  wrist_to << 0, 0, 0, 53 * kDegree, 0, 0, 0;
+  shoulder_from << 0, 0.6, 0, 53 * kDegree, 0, 0, 0;
+  shoulder_to << 0, 0, 0, 53 * kDegree, 0, 0, 0;
+  return {{"elbow stretch q4 -> 0", stretch_from, stretch_to},
+          {"wrist alignment q6 -> 0", wrist_from, wrist_to},
+          {"shoulder alignment q2 -> 0", shoulder_from, shoulder_to}};
+}
+
+// |v| / |x'_e| of the single EE level along the weakest direction of J (SVD of the test's own).
+struct Gain {
+  double gain, damping, sigma;
+};
+Gain weakest_direction_gain(const Eigen::Matrix<double, 6, kInputs>& j, const vamm::AdaptiveDamping<double>& law) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(j, Eigen::ComputeThinU);
+  const Vector6 xe = 0.05 * svd.matrixU().col(5);
+  vamm::TaskStack<double, kInputs> stack;
+  REQUIRE(stack.push(j, xe, law) == vamm::Status::Ok);
+  return {stack.velocity().norm() / xe.norm(), stack.report(0).damping, svd.singularValues()(5)};
+}
+
+}  // namespace
+
+TEST_CASE("the default EE damping keeps |v| within the damped-least-squares bound at the Gen3's singularities") {
+  const vamm::AdaptiveDamping<double> law = vamm::default_ee_damping<double>();
+  const vamm::AdaptiveDamping<double> former{0.01, 0.05};
+  for (const SingularPose& pose : singular_poses()) {
+    INFO(pose.name);
+    Wmm wmm = make_wmm();
+    double former_peak = 0.0;
+    for (int n = 0; n <= 50; ++n) {
+      const double s = n / 50.0;
+      Eigen::Matrix<double, 10, 1> q;
+      q << 0.4, -0.2, 0.3, pose.regular + s * (pose.singular - pose.regular);
+      REQUIRE(wmm.update(q) == vamm::Status::Ok);
+      const Gain now = weakest_direction_gain(wmm.ee_jacobian(), law);
+      INFO("s = " << s << ": sigma_min " << now.sigma << ", lambda " << now.damping << ", gain " << now.gain);
+      CHECK(now.gain <= (1 + 1e-9) / law.max_damping);  // everywhere on the way
+      if (now.damping > 0) CHECK(now.gain <= (1 + 1e-9) / (2 * now.damping));
+      if (n == 50) CHECK(now.damping > 0.5 * law.max_damping);  // the singular pose is damped
+      former_peak = std::max(former_peak, weakest_direction_gain(wmm.ee_jacobian(), former).gain);
+    }
+    // The former threshold let the gain exceed 1 / lambda_max: 22 rad/s at the task speeds of the reruns.
+    CHECK(former_peak > 1.2 / law.max_damping);
+  }
+  // The regular poses stay undamped and exact (the paper's q0 and a generic pose).
+  Wmm wmm = make_wmm();
+  ArmVector regular[2];
+  regular[0] = vamm::gen3_q0<double>();
+  regular[1] << 0.3, 0.5, -0.4, 1.2, 0.6, 0.8, -0.2;
+  for (const ArmVector& arm : regular) {
+    Eigen::Matrix<double, 10, 1> q;
+    q << 0.4, -0.2, 0.3, arm;
+    REQUIRE(wmm.update(q) == vamm::Status::Ok);
+    CHECK(weakest_direction_gain(wmm.ee_jacobian(), law).damping == 0.0);
+  }
+}
