@@ -6,10 +6,10 @@ forces; and the C++ trial meets Table 5's success criteria on its own log."""
 import numpy as np
 import pytest
 
-vamm = pytest.importorskip("vamm")
-vsim = pytest.importorskip("vamm.sim")
-from vamm.experiments import config as experiment_config  # noqa: E402
-from vamm.experiments import door  # noqa: E402
+import vamm
+import vamm.sim as vsim
+from vamm.experiments import config as experiment_config
+from vamm.experiments import door
 
 SEED = 7
 INDEX = 0  # scenario 1
