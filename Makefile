@@ -14,7 +14,7 @@ VENV_PYTHON := $(CURDIR)/$(VENV)/bin/python
 WERROR := $(if $(CI),ON,OFF)
 
 APT_PACKAGES := build-essential cmake ninja-build libeigen3-dev catch2 liburdfdom-dev libmujoco-dev \
-                pybind11-dev liborocos-kdl-dev libkdl-parser-dev libbenchmark-dev libqhull-dev libgl-dev libopengl-dev \
+                pybind11-dev liborocos-kdl-dev libkdl-parser-dev libbenchmark-dev libqhull-dev libgl-dev libopengl-dev libosmesa6-dev \
                 g++-aarch64-linux-gnu qemu-user gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib \
                 clang libclang-rt-14-dev
 SUDO := $(if $(filter 0,$(shell id -u)),,sudo)
@@ -76,8 +76,9 @@ test:
 	$(MAKE) --no-print-directory test-cpp test-python test-consumer test-firmware test-asan test-aarch64 test-wheel test-fuzz
 	echo "make test: all passed in $$(( $$(date +%s) - start )) s"
 
+# The door trials, the door video (GIF) and the snapshot strip at the phase boundaries in build/demo/video.
 demo: wheel
-	$(VENV_PYTHON) examples/demo.py
+	$(VENV_PYTHON) examples/demo.py --out build/demo
 
 format:
 	clang-format -i $$(git ls-files '*.hpp' '*.cpp' '*.h')

@@ -1,5 +1,6 @@
-"""`make demo`: the door-opening simulation on its default scene when it is available, otherwise the
-most complete example there is (and it says so)."""
+"""`make demo`: the door-opening simulation on its default scene when it is available, with its video
+(GIF) and the snapshot strip at the phase boundaries A-E in <out>/video when the build renders;
+otherwise the most complete example there is (and it says so)."""
 
 import argparse
 import importlib.util
@@ -18,7 +19,14 @@ def main() -> int:
     if importlib.util.find_spec("vamm.experiments") is not None:
         from vamm.experiments.__main__ import main as experiments_main
 
-        return experiments_main(["door", "--out", args.out, "--trials", "1", "--demo"])
+        arguments = ["door", "--out", args.out, "--trials", "1", "--demo"]
+        try:
+            import vamm.render  # noqa: F401
+        except ImportError as error:
+            print(f"demo: no video ({error})")
+        else:
+            arguments.append("--video")
+        return experiments_main(arguments)
 
     examples = sorted(p for p in HERE.glob("[0-9][0-9]_*.py"))
     if not examples:

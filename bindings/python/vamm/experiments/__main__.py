@@ -1,4 +1,4 @@
-"""python -m vamm.experiments NAME --out DIR [--trials N] [--seed S] [--jobs J] [--demo] [--config FILE]"""
+"""python -m vamm.experiments NAME --out DIR [--trials N] [--seed S] [--jobs J] [--demo] [--config FILE] [--video]"""
 
 import argparse
 import sys
@@ -20,6 +20,9 @@ def main(argv=None):
                         help="shorter trials for a quick check (s); default: the paper's lengths")
     parser.add_argument("--demo", action="store_true", help="one trial per scenario, brief output")
     parser.add_argument("--config", default=None, help="TOML file overriding parameters of config.py")
+    parser.add_argument("--video", action="store_true",
+                        help="also render a GIF of the first trial and a strip of snapshots (door, tracking, "
+                             "hand-guiding) into DIR/video, replayed from the trial logs")
     args = parser.parse_args(argv)
     config = load_config(args.config)
     names = NAMES if args.name == "all" else [args.name]
@@ -30,6 +33,12 @@ def main(argv=None):
                       config=config)
         print(f"\n## {name} ({time.monotonic() - start:.0f} s wall; results in {args.out})\n")
         print(table(name, summary))
+        if args.video and name != "estimation":
+            from .video import make_video
+
+            start = time.monotonic()
+            gif, strip, frames = make_video(name, args.out, config=config)
+            print(f"\nvideo: {gif} ({frames} frames), snapshots: {strip} ({time.monotonic() - start:.0f} s)")
         if args.demo and name == "door":
             rates = [summary[s]["success_rate"] for s in ("scenario1", "scenario2", "scenario3", "scenario1_fixed")]
             if min(rates) < 1.0:

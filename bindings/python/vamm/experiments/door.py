@@ -105,6 +105,7 @@ def trial(spec):
              ("estimated", 6), ("contact", 6), ("grasp", 6), ("door", 1), ("lever", 1), ("clearance", 1),
              ("stiffness", 6), ("grasp_error", 2)]
     log = {k: np.zeros((steps, n)) for k, n in names}
+    log["q"] = np.zeros((steps, 10))  # joint positions, for the replayed video (video.py)
     letters = "-ABCDE"
     approach_start = None
     grasped = released = False
@@ -153,6 +154,7 @@ def trial(spec):
         log["true"][k], log["estimated"][k] = m.true_wrench, wrench
         log["contact"][k], log["grasp"][k] = m.contact_wrench, m.grasp_wrench
         log["door"][k], log["lever"][k] = sim.door_angle, sim.lever_angle
+        log["q"][k] = sim.q
         log["clearance"][k] = sim.base_obstacle_clearance
         log["grasp_error"][k] = sim.grasp_distance, sim.grasp_angle
         gains = controller.report.admittance_gains
@@ -249,16 +251,27 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
 
 
 PHASE_COLOURS = {1: "#dde7f5", 2: "#e4f2dd", 3: "#f6ecd4", 4: "#f5dcdc", 5: "#e9def3"}
+PHASE_NAMES = {1: "A avoid", 2: "B approach", 3: "C grasp", 4: "D press", 5: "E push"}
+CHASSIS_FOOTPRINT_M = (0.72, 0.60)  # wmm.xml: the chassis box, length x width
 
 
-def shade_phases(ax, log):
+def shade_phases(ax, log, labels=True):
+    """Phases A-E of the sequencer as shaded bands over time, lettered along the top edge."""
     t, phase = log["t"][:, 0], log["phase"][:, 0]
     for number, letter in enumerate("ABCDE", start=1):
         inside = phase == number
         if inside.any():
             lo, hi = t[inside].min(), t[inside].max()
-            ax.axvspan(lo, hi, color=PHASE_COLOURS[number], zorder=0)
-            ax.text(0.5 * (lo + hi), 1.0, letter, transform=ax.get_xaxis_transform(), ha="center", va="bottom")
+            ax.axvspan(lo, hi, color=PHASE_COLOURS[number], zorder=0, lw=0)
+            if labels:
+                ax.text(0.5 * (lo + hi), 1.0, letter, transform=ax.get_xaxis_transform(), ha="center",
+                        va="bottom", fontsize=9, fontweight="bold")
+
+
+def phase_legend_handles():
+    import matplotlib.patches as patches
+
+    return [patches.Patch(color=PHASE_COLOURS[n], label=PHASE_NAMES[n]) for n in PHASE_NAMES]
 
 
 def draw_box(ax, center, size, **style):
@@ -267,62 +280,105 @@ def draw_box(ax, center, size, **style):
     ax.add_patch(patches.Rectangle((center[0] - size / 2, center[1] - size / 2), size, size, **style))
 
 
+def draw_footprint(ax, pose, **style):
+    """The chassis outline to scale at base pose (x, y, theta)."""
+    import matplotlib.patches as patches
+
+    length, width = CHASSIS_FOOTPRINT_M
+    x, y, yaw = (float(v) for v in pose[:3])
+    c, s = np.cos(yaw), np.sin(yaw)
+    corner = (x - c * length / 2 + s * width / 2, y - s * length / 2 - c * width / 2)
+    ax.add_patch(patches.Rectangle(corner, length, width, angle=np.degrees(yaw), fill=False, **style))
+
+
+def draw_door(ax, log):
+    """The wall line and the panel, closed and at its largest opening, from the scene's placement."""
+    import vamm
+    import vamm.sim
+
+    placement = vamm.sim.SceneSpec.door_opening().door_placement
+    width = vamm.DoorParameters().panel_width
+    hinge = np.array([placement.x, placement.y])
+    along = np.array([np.cos(placement.yaw), np.sin(placement.yaw)])  # closed panel, hinge to free edge
+    push = np.array([-along[1], along[0]])  # the opening direction
+    for a, b in ((hinge - 0.8 * along, hinge), (hinge + width * along, hinge + (width + 0.8) * along)):
+        ax.plot([a[0], b[0]], [a[1], b[1]], color="0.35", lw=3, solid_capstyle="butt")
+    ax.plot(*zip(hinge, hinge + width * along), color="0.6", lw=1.5, ls=":")
+    angle = float(log["door"][:, 0].max())
+    edge = hinge + width * (np.cos(angle) * along + np.sin(angle) * push)
+    ax.plot(*zip(hinge, edge), color="saddlebrown", lw=2.5, label=f"door at {np.degrees(angle):.0f} deg")
+
+
 def figures(results, out, cfg):
     plt = common.figure_module()
     first = {r["name"]: r["log"] for r in results if r["trial"] == 0}
     log = first["scenario1"]
     t = log["t"][:, 0]
     size = float(log["obstacle_size"][0])
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5))
     for i, axis in enumerate("xy"):
-        axes[0].plot(t, log["base_ref"][:, i], "--", label=f"MB {axis} reference")
-        axes[0].plot(t, log["base"][:, i], label=f"MB {axis}")
+        line, = axes[0].plot(t, log["base"][:, i], label=f"MB {axis} (simulated)")
+        axes[0].plot(t, log["base_ref"][:, i], "--", color=line.get_color(), label=f"MB {axis} reference")
     shade_phases(axes[0], log)
     axes[0].set(xlabel="time [s]", ylabel="base position [m]")
-    axes[0].legend()
+    axes[0].set_title("Scenario 1: mobile base over time", pad=16)
+    axes[0].legend(handles=axes[0].get_legend_handles_labels()[0] + phase_legend_handles(), fontsize=8,
+                   loc="upper left")
     plot_paths(axes[1], log, size, cfg)
-    axes[1].set_title("Scenario 1: planned and actual base path")
+    draw_door(axes[1], log)
+    axes[1].legend(fontsize=8, loc="lower right")
+    axes[1].set_title("Scenario 1: planned and actual base path (to scale)")
     fig.tight_layout()
-    fig.savefig(out / "fig13_door_base.png", dpi=120)
+    fig.savefig(out / "fig13_door_base.png", dpi=110)
     plt.close(fig)
 
-    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    fig, axes = plt.subplots(4, 1, figsize=(10, 10), sharex=True)
     for i, axis in enumerate("xyz"):
-        axes[0].plot(t, log["true"][:, i], label=f"f{axis} (true)")
-        axes[1].plot(t, log["true"][:, 3 + i], label=f"tau{axis} (true)")
-        axes[2].plot(t, log["ee"][:, i] - log["ee_ref"][:, i], label=f"{axis}")
+        axes[0].plot(t, log["true"][:, i], label=f"$f_{axis}$ (true)")
+        axes[1].plot(t, log["true"][:, 3 + i], label=fr"$\tau_{axis}$ (true)")
+        axes[2].plot(t, 1e3 * (log["ee"][:, i] - log["ee_ref"][:, i]), label=f"{axis}")
     axes[0].plot(t, np.linalg.norm(log["estimated"][:, :3], axis=1), "k", alpha=0.5, label="|f| estimated")
     axes[0].set(ylabel="EE force [N]")
     axes[1].set(ylabel="EE torque [N m]")
-    axes[2].set(ylabel="EE - reference [m]", xlabel="time [s]")
-    ax_door = axes[2].twinx()
-    ax_door.plot(t, np.degrees(log["door"][:, 0]), "k:", label="door angle")
-    ax_door.set_ylabel("door angle [deg]")
+    axes[2].set(ylabel="EE - reference [mm]")
+    axes[3].plot(t, np.degrees(log["door"][:, 0]), "k", label="door")
+    axes[3].plot(t, np.degrees(log["lever"][:, 0]), "k--", label="lever")
+    axes[3].set(ylabel="angle [deg]", xlabel="time [s]")
     for ax in axes:
-        shade_phases(ax, log)
+        shade_phases(ax, log, labels=ax is axes[0])
         ax.legend(loc="upper left", fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.suptitle("Scenario 1: interaction at the end effector during phases A-E", y=0.995)
     fig.tight_layout()
-    fig.savefig(out / "fig14_door_ee.png", dpi=120)
+    fig.savefig(out / "fig14_door_ee.png", dpi=110)
     plt.close(fig)
 
-    fig, ax = plt.subplots(figsize=(7, 6))
+    fig, ax = plt.subplots(figsize=(7.5, 6.5))
     for name in ("scenario1", "scenario2", "scenario3"):
         plot_paths(ax, first[name], size, cfg, label=name)
-    ax.set_title("Base paths of the three scenarios (obstacle to scale)")
+    draw_door(ax, first["scenario1"])
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title("Base paths of the three scenarios (obstacles and chassis to scale)")
     fig.tight_layout()
-    fig.savefig(out / "fig15_door_scenarios.png", dpi=120)
+    fig.savefig(out / "fig15_door_scenarios.png", dpi=110)
     plt.close(fig)
 
 
 def plot_paths(ax, log, size, cfg, label=None):
+    """Planned (waypoints, dashed) and actual base path, the true box filled and the robot's map of it
+    outlined, and the chassis at the start and the end, all in metres and to scale."""
     suffix = f" ({label})" if label else ""
     line, = ax.plot(log["base"][:, 0], log["base"][:, 1], label=f"actual{suffix}")
-    ax.plot(log["planned_path"][:, 0], log["planned_path"][:, 1], "--o", ms=3, color=line.get_color(),
+    colour = line.get_color()
+    ax.plot(log["planned_path"][:, 0], log["planned_path"][:, 1], "--o", ms=3, color=colour,
             label=f"planned{suffix}")
-    draw_box(ax, log["obstacle_true"], size, color=line.get_color(), alpha=0.35)
+    draw_box(ax, log["obstacle_true"], size, color=colour, alpha=0.35, label=f"box{suffix}")
+    draw_box(ax, log["obstacle_mapped"], size, fill=False, ec=colour, ls=":", lw=1.2)
+    draw_footprint(ax, log["base"][0], ec=colour, lw=0.8, alpha=0.6)
+    draw_footprint(ax, log["base"][-1], ec=colour, lw=1.2)
     ax.set(xlabel="x [m]", ylabel="y [m]")
-    ax.axis("equal")
-    ax.legend(fontsize=8)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
 
 
 def table(summary):

@@ -149,15 +149,17 @@ def figures(log, out):
         fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
         for i, ax in enumerate(axes):
             column = part.start + i
+            error = log["estimated"][:, column] - log["sensor"][:, column]
             ax.plot(t, log["sensor"][:, column], "k", label="wrist sensor (ground truth)")
-            ax.plot(t, log["estimated"][:, column], alpha=0.8, label="estimated from joint torques")
+            ax.plot(t, log["estimated"][:, column], alpha=0.8,
+                    label=f"estimated from joint torques (RMS error {np.sqrt((error**2).mean()):.2f} {unit})")
             ax.set(ylabel=f"{name} {'xyz'[i]} [{unit}]")
             ax.grid(alpha=0.3)
-        axes[0].legend()
+            ax.legend(fontsize=8, loc="upper right")
         axes[-1].set_xlabel("time [s]")
         fig.suptitle(f"Estimated and measured {name}")
         fig.tight_layout()
-        fig.savefig(out / f"fig{number}_estimation_{name}.png", dpi=120)
+        fig.savefig(out / f"fig{number}_estimation_{name}.png", dpi=110)
         plt.close(fig)
 
 

@@ -72,7 +72,7 @@ def trial(spec):
     steps = int(round(duration / dt))
     log = {k: np.zeros((steps, n)) for k, n in
            [("t", 1), ("applied", 6), ("estimated", 6), ("position", 3), ("velocity", 6),
-            ("rotation", 3), ("stiffness", 6), ("damping", 6), ("mass", 6)]}
+            ("rotation", 3), ("stiffness", 6), ("damping", 6), ("mass", 6), ("q", 10)]}
     zero_twist = np.zeros(6)
     for k in range(steps):
         t = sim.time
@@ -97,6 +97,7 @@ def trial(spec):
         log["estimated"][k] = m.estimated_wrench
         log["position"][k] = np.asarray(position) - tool_p0
         log["velocity"][k] = twist
+        log["q"][k] = sim.q
         log["rotation"][k] = common.rotation_vector(common.quat_mul(orientation, common.conjugate(tool_q0)))
         for name, part in (("stiffness", "stiffness"), ("damping", "damping"), ("mass", "mass")):
             log[name][k] = np.concatenate([np.ravel(getattr(gains.translational, part)),
@@ -173,50 +174,76 @@ def welch(per_law, variant, keys):
     return result
 
 
+LAW_STYLES = {"fixed": dict(color="tab:red", ls="--", label="fixed"),
+              "energy_tank": dict(color="tab:orange", ls="-.", label="energy tank"),
+              "variable": dict(color="tab:blue", ls="-", label="variable")}
+
+
+def shade_contact(ax, log):
+    """The interval the hand is on the tool (the applied wrench is not zero)."""
+    t = log["t"][:, 0]
+    on = np.flatnonzero(np.linalg.norm(log["applied"], axis=1) > 1e-9)
+    if on.size:
+        ax.axvspan(t[on[0]], t[on[-1]], color="0.92", zorder=0, lw=0, label="hand on the tool")
+
+
 def figures(results, out):
     plt = common.figure_module()
     first = {(r["variant"], r["law"]): r["log"] for r in results if r["trial"] == 0}
-    log = first[("translational", "variable")]
-    t = log["t"][:, 0]
-    fig, ax = plt.subplots(figsize=(8, 4))
-    ax.plot(t, log["applied"][:, 0], label="operator force x (true)")
-    ax.plot(t, log["estimated"][:, 0], alpha=0.7, label="estimated force x")
-    ax.set(xlabel="time [s]", ylabel="force [N]", title="Variable admittance, 1-D hand guiding")
-    ax2 = ax.twinx()
-    ax2.plot(t, 1e3 * log["position"][:, 0], "k", label="EE displacement x")
-    ax2.set_ylabel("EE displacement x [mm]")
-    ax.legend(loc="upper left")
-    ax2.legend(loc="upper right")
+
+    # Fig. 9: the operator's force, its estimate and the EE displacement, the three gain laws overlaid.
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
+    for law in LAWS:
+        log = first[("translational", law)]
+        t = log["t"][:, 0]
+        axes[0].plot(t, log["applied"][:, 0], **LAW_STYLES[law])
+        axes[0].plot(t, log["estimated"][:, 0], color=LAW_STYLES[law]["color"], alpha=0.35, lw=0.8)
+        axes[1].plot(t, 1e3 * log["position"][:, 0], **LAW_STYLES[law])
+    shade_contact(axes[0], first[("translational", "variable")])
+    shade_contact(axes[1], first[("translational", "variable")])
+    axes[0].plot([], [], color="0.4", alpha=0.35, lw=0.8, label="estimated (faint)")
+    axes[0].set(ylabel="operator force x [N]", title="1-D hand guiding: the same hand, three gain laws")
+    axes[1].set(xlabel="time [s]", ylabel="EE displacement x [mm]")
+    for ax in axes:
+        ax.legend(fontsize=8, loc="upper right")
+        ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out / "fig9_hand_guiding_force_position.png", dpi=120)
+    fig.savefig(out / "fig9_hand_guiding_force_position.png", dpi=110)
     plt.close(fig)
 
-    fig, axes = plt.subplots(4, 1, figsize=(8, 8), sharex=True)
-    alpha = 1.0 - log["stiffness"][:, 0] / log["stiffness"][0, 0]
-    axes[0].plot(t, alpha)
-    axes[0].set(ylabel="alpha = 1 - K/K0")
-    for ax, name, unit in zip(axes[1:], ("stiffness", "damping", "mass"), ("N/m", "N s/m", "N s²/m")):
-        ax.plot(t, log[name][:, 0])
+    # Fig. 10: the admittance parameters along x under each law (eq. 13-17).
+    fig, axes = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
+    for law in LAWS:
+        log = first[("translational", law)]
+        t = log["t"][:, 0]
+        axes[0].plot(t, 1.0 - log["stiffness"][:, 0] / log["stiffness"][0, 0], **LAW_STYLES[law])
+        for ax, name in zip(axes[1:], ("stiffness", "damping", "mass")):
+            ax.plot(t, log[name][:, 0], **LAW_STYLES[law])
+    axes[0].set(ylabel=r"$\alpha = 1 - K/K_0$ [-]")
+    for ax, name, unit in zip(axes[1:], ("stiffness", "damping", "mass"), ("N/m", "N s/m", "kg")):
         ax.set(ylabel=f"{name} x [{unit}]")
     axes[-1].set_xlabel("time [s]")
     for ax in axes:
+        shade_contact(ax, first[("translational", "variable")])
         ax.grid(alpha=0.3)
-    fig.suptitle("Variable admittance parameters (x axis)")
+    axes[0].legend(fontsize=8, loc="upper right")
+    fig.suptitle("Admittance parameters along x under the three gain laws")
     fig.tight_layout()
-    fig.savefig(out / "fig10_hand_guiding_parameters.png", dpi=120)
+    fig.savefig(out / "fig10_hand_guiding_parameters.png", dpi=110)
     plt.close(fig)
 
+    # Fig. 11: force and displacement of the three laws, translational push and rotational twist.
     for variant, number in (("translational", "fig11"), ("rotational", "fig11r")):
-        fig, axes = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+        fig, axes = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
         for law in LAWS:
             log = first[(variant, law)]
             t = log["t"][:, 0]
             if variant == "translational":
-                axes[0].plot(t, log["applied"][:, 0], label=law.replace("_", " "))
-                axes[1].plot(t, 1e3 * log["position"][:, 0], label=law.replace("_", " "))
+                axes[0].plot(t, log["applied"][:, 0], **LAW_STYLES[law])
+                axes[1].plot(t, 1e3 * log["position"][:, 0], **LAW_STYLES[law])
             else:
-                axes[0].plot(t, log["applied"][:, 5], label=law.replace("_", " "))
-                axes[1].plot(t, np.degrees(log["rotation"][:, 2]), label=law.replace("_", " "))
+                axes[0].plot(t, log["applied"][:, 5], **LAW_STYLES[law])
+                axes[1].plot(t, np.degrees(log["rotation"][:, 2]), **LAW_STYLES[law])
         if variant == "translational":
             axes[0].set(ylabel="operator force x [N]", title="Fixed, energy-tank and variable admittance")
             axes[1].set(xlabel="time [s]", ylabel="EE displacement x [mm]")
@@ -224,10 +251,11 @@ def figures(results, out):
             axes[0].set(ylabel="operator torque z [N m]", title="Rotational hand guiding (twist about z)")
             axes[1].set(xlabel="time [s]", ylabel="EE rotation about z [deg]")
         for ax in axes:
-            ax.legend()
+            shade_contact(ax, first[(variant, "variable")])
+            ax.legend(fontsize=8, loc="upper right")
             ax.grid(alpha=0.3)
         fig.tight_layout()
-        fig.savefig(out / f"{number}_hand_guiding_{variant}.png", dpi=120)
+        fig.savefig(out / f"{number}_hand_guiding_{variant}.png", dpi=110)
         plt.close(fig)
 
 

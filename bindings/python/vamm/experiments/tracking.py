@@ -32,7 +32,7 @@ def trial(spec):
     w = np.pi / 10.0
     steps = int(round(duration / dt))
     log = {k: np.zeros((steps, n)) for k, n in
-           [("t", 1), ("ee_ref", 3), ("ee", 3), ("base_ref", 2), ("base", 3), ("v", 11), ("qd_arm", 7)]}
+           [("t", 1), ("ee_ref", 3), ("ee", 3), ("base_ref", 2), ("base", 3), ("v", 11), ("qd_arm", 7), ("q", 10)]}
     zero = np.zeros(6)
     for k in range(steps):
         t = k * dt
@@ -51,6 +51,7 @@ def trial(spec):
         log["base_ref"][k], log["base"][k] = b_d, sim.base_pose
         log["v"][k] = v
         log["qd_arm"][k] = sim.arm_velocities
+        log["q"][k] = sim.q
         sim.command(v)
         sim.step()
     ee_err = (log["ee_ref"] - log["ee"])[:, :2] * 1e3
@@ -109,19 +110,20 @@ def figures(results, out):
     first = {r["scenario"]: r["log"] for r in reversed(results)}
     for number, scenario in [(3, "scenario1"), (4, "scenario2")]:
         log = first[scenario]
-        fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
-        axes[0].plot(log["ee_ref"][:, 0], log["ee_ref"][:, 1], "k--", label="EE reference")
-        axes[0].plot(log["ee"][:, 0], log["ee"][:, 1], label="EE (simulated)")
-        axes[0].set(xlabel="x [m]", ylabel="y [m]", title=f"EE, {scenario}")
-        axes[0].axis("equal")
-        axes[0].legend()
-        axes[1].plot(log["base_ref"][:, 0], log["base_ref"][:, 1], "k--", label="MB reference")
-        axes[1].plot(log["base"][:, 0], log["base"][:, 1], label="MB (simulated)")
-        axes[1].set(xlabel="x [m]", ylabel="y [m]", title=f"Mobile base, {scenario}")
-        axes[1].axis("equal")
-        axes[1].legend()
+        fig, axes = plt.subplots(1, 2, figsize=(10, 4.4))
+        for ax, ref, actual, who in ((axes[0], log["ee_ref"], log["ee"], "EE"),
+                                     (axes[1], log["base_ref"], log["base"], "MB")):
+            ax.plot(ref[:, 0], ref[:, 1], "k--", label=f"{who} reference")
+            ax.plot(actual[:, 0], actual[:, 1], label=f"{who} (simulated)")
+            ax.plot(actual[0, 0], actual[0, 1], "o", color="tab:green", ms=5, label="start")
+            ax.set(xlabel="x [m]", ylabel="y [m]")
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+        axes[0].set_title(f"End effector, {scenario}")
+        axes[1].set_title(f"Mobile base, {scenario}")
         fig.tight_layout()
-        fig.savefig(out / f"fig{number}_tracking_{scenario}.png", dpi=120)
+        fig.savefig(out / f"fig{number}_tracking_{scenario}.png", dpi=110)
         plt.close(fig)
     fig, axes = plt.subplots(2, 2, figsize=(11, 6), sharex=True)
     for col, scenario in enumerate(SCENARIOS):
@@ -129,17 +131,17 @@ def figures(results, out):
         t = log["t"][:, 0]
         ee = (log["ee_ref"] - log["ee"])[:, :2] * 1e3
         mb = (log["base_ref"] - log["base"][:, :2]) * 1e3
-        axes[0, col].plot(t, ee[:, 0], label="x")
-        axes[0, col].plot(t, ee[:, 1], label="y")
+        for i, axis in enumerate("xy"):
+            axes[0, col].plot(t, ee[:, i], label=f"{axis} (RMS {np.sqrt((ee[:, i] ** 2).mean()):.3f} mm)")
+            axes[1, col].plot(t, mb[:, i], label=f"{axis} (RMS {np.sqrt((mb[:, i] ** 2).mean()):.3f} mm)")
         axes[0, col].set(ylabel="EE error [mm]", title=scenario)
-        axes[1, col].plot(t, mb[:, 0], label="x")
-        axes[1, col].plot(t, mb[:, 1], label="y")
         axes[1, col].set(xlabel="time [s]", ylabel="MB error [mm]")
         for ax in axes[:, col]:
-            ax.legend()
+            ax.legend(fontsize=8)
             ax.grid(alpha=0.3)
+    fig.suptitle("Tracking errors, reference - simulated (ground truth)")
     fig.tight_layout()
-    fig.savefig(out / "fig5_tracking_errors.png", dpi=120)
+    fig.savefig(out / "fig5_tracking_errors.png", dpi=110)
     plt.close(fig)
 
 
