@@ -180,11 +180,12 @@ LAW_STYLES = {"fixed": dict(color="tab:red", ls="--", label="fixed"),
 
 
 def shade_contact(ax, log):
-    """The interval the hand is on the tool (the applied wrench is not zero)."""
+    """The interval the simulated hand is attached to the tool (its spring pulls lightly before it
+    moves and lets go at the release)."""
     t = log["t"][:, 0]
     on = np.flatnonzero(np.linalg.norm(log["applied"], axis=1) > 1e-9)
     if on.size:
-        ax.axvspan(t[on[0]], t[on[-1]], color="0.92", zorder=0, lw=0, label="hand on the tool")
+        ax.axvspan(t[on[0]], t[on[-1]], color="0.92", zorder=0, lw=0, label="hand attached")
 
 
 def figures(results, out):
