@@ -277,20 +277,18 @@ class TaskStack {
   int levels_ = 0;
 };
 
-// Default damping of the EE level (J of eq. 1, rows [v; w]), from the Gen3's joint speed bound. Under the
-// law of eq. 5 with threshold = lambda_max the gain |v| / |x'_e| of the damped pseudo-inverse never
-// exceeds 1 / lambda_max: 1 / sigma <= 1 / threshold above the threshold, and below it
-// sigma / (sigma^2 + lambda^2) = sigma / lambda_max^2 <= 1 / lambda_max, since sigma^2 + lambda^2 =
-// lambda_max^2 there; the damped-least-squares bound |v| <= |x'_e| / (2 lambda) holds wherever damping acts.
-// lambda_max = 0.05 caps the gain at 20, so a task speed of 0.06 (m/s and rad/s) stays within 1.22 rad/s,
-// the Gen3's smallest joint speed limit (joints 5-7), before the limits have to scale anything. The WMM's
-// smallest singular value is 0.10-0.15 at regular poses (the paper's q0, the benchmark pose), which stay
-// undamped and exact; it falls to 0.024 at the elbow stretch and 0.033 at the wrist and shoulder
-// alignments, where the former threshold of 0.01 left the gain at 1 / sigma = 30-40 and joint speeds
-// reached 22 rad/s before damping acted.
+// Default damping of the EE level (J of eq. 1, rows [v; w]). Away from arm singularities the Gen3 WMM's
+// smallest singular value is 0.10-0.15; at the arm's elbow stretch only the base still moves the EE
+// radially and it falls to about 0.27 r (r the wheel radius, in wheel rad/s units: 0.024 on a 0.076 m
+// wheel), 0.033 at the wrist alignment. The threshold 0.01 stays below that, so the EE task is not damped
+// while the base can still carry it (Table 1's scenario 2 keeps the EE within 0.7 mm only so); the price
+// is a gain |v| / |x'_e| = 1 / sigma of up to 100 before damping acts, which the velocity limits then
+// scale. A threshold equal to lambda_max bounds the gain by 1 / lambda_max everywhere (20 here: a task
+// speed of 0.06 within the Gen3's 1.22 rad/s), but damps the stretch itself: scenario 2's EE error then
+// grows to 28 mm. lambda_max = 0.05 bounds |v| by |x'_e| / (2 lambda) = 10 |x'_e| at a singularity.
 template <typename Scalar_>
 constexpr AdaptiveDamping<Scalar_> default_ee_damping() noexcept {
-  return {Scalar_(0.05), Scalar_(0.05)};
+  return {Scalar_(0.01), Scalar_(0.05)};
 }
 
 // Default damping of the base level (J_b N, eq. 5). J_b = [G_b, 0] scales with the wheel radius (|row| =

@@ -8,9 +8,10 @@
 //     for the slope of the scales themselves (past the handover the base level's scale follows the room
 //     left on the saturated row; the sweeps here reach 1.35 L). Dropping the base level to zero there, as
 //     a "base yields entirely" rule does, jumps by |c_2| instead: more than 100 h L in every sweep.
-//   - the default EE damping keeps the joint velocity within the damped-least-squares bound on the
-//     Gen3 WMM's singular poses (elbow stretch, wrist alignment q6 = 0, shoulder alignment q2 = 0):
-//     |v| <= |x'_e| / (2 lambda) where damping acts, and |v| <= |x'_e| / lambda_max everywhere on the way.
+//   - EE damping with threshold = lambda_max keeps the joint velocity within the damped-least-squares
+//     bound on the Gen3 WMM's singular poses (elbow stretch, wrist alignment q6 = 0, shoulder alignment
+//     q2 = 0): |v| <= |x'_e| / (2 lambda) where damping acts, and |v| <= |x'_e| / lambda_max everywhere on
+//     the way; the default threshold (0.01, below the stretch's 0.024) lets the gain exceed that.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
@@ -167,9 +168,10 @@ Gain weakest_direction_gain(const Eigen::Matrix<double, 6, kInputs>& j, const va
 
 }  // namespace
 
-TEST_CASE("the default EE damping keeps |v| within the damped-least-squares bound at the Gen3's singularities") {
-  const vamm::AdaptiveDamping<double> law = vamm::default_ee_damping<double>();
-  const vamm::AdaptiveDamping<double> former{0.01, 0.05};
+TEST_CASE("EE damping with threshold = lambda_max keeps |v| within the DLS bound at the Gen3's singularities") {
+  const double lambda_max = vamm::default_ee_damping<double>().max_damping;
+  const vamm::AdaptiveDamping<double> law{lambda_max, lambda_max};
+  const vamm::AdaptiveDamping<double> former = vamm::default_ee_damping<double>();
   for (const SingularPose& pose : singular_poses()) {
     INFO(pose.name);
     Wmm wmm = make_wmm();
@@ -186,7 +188,7 @@ TEST_CASE("the default EE damping keeps |v| within the damped-least-squares boun
       if (n == 50) CHECK(now.damping > 0.5 * law.max_damping);  // the singular pose is damped
       former_peak = std::max(former_peak, weakest_direction_gain(wmm.ee_jacobian(), former).gain);
     }
-    // The former threshold let the gain exceed 1 / lambda_max: 22 rad/s at the task speeds of the reruns.
+    // The default threshold lets the gain exceed 1 / lambda_max there (the price of an exact EE task).
     CHECK(former_peak > 1.2 / law.max_damping);
   }
   // The regular poses stay undamped and exact (the paper's q0 and a generic pose).
