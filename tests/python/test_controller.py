@@ -106,3 +106,27 @@ def test_bad_input_and_configuration(wmm):
         vamm.Controller(wmm, ee_tracking_gain=-1.0)
     with pytest.raises(ValueError, match="base_rows"):
         vamm.Controller(wmm, base_rows=[0, 0])
+
+
+def test_finite_inputs_whose_products_overflow_are_refused(wmm):
+    """A reference twist of 1e300 (or a wrench, pose or q of that size) is finite but absurd: its square
+    overflows. The step returns NUMERICAL_FAILURE, commands zero, and a clean twin run is matched exactly."""
+    pose = wmm.ee_pose(q0())
+    p, quat = pose[:3, 3], quat_from_matrix(pose[:3, :3])
+    clean, spoiled = vamm.Controller(wmm), vamm.Controller(wmm)
+    good = dict(q=q0(), f=np.array([5.0, -3.0, 2.0, 0.1, 0.0, -0.1]), p=p, quat=quat,
+                twist=np.array([0.02, 0.0, -0.01, 0.0, 0.0, 0.0]), base=q0()[:2], rate=np.array([0.01, 0.0]))
+
+    def step(controller, c):
+        return controller.step(c["q"], c["f"], c["p"], c["quat"], c["twist"], c["base"], c["rate"], 1e-3)
+
+    for name in good:
+        for index in range(len(good[name])):
+            bad = {k: np.array(v, dtype=float) for k, v in good.items()}
+            bad[name][index] = 1e300
+            assert step(spoiled, bad) == vamm.Status.NUMERICAL_FAILURE, (name, index)
+            assert not np.any(spoiled.command)
+            assert step(clean, good) == vamm.Status.OK
+            assert step(spoiled, good) == vamm.Status.OK
+            assert np.array_equal(spoiled.command, clean.command)
+    assert np.linalg.norm(clean.command) > 1e-4

@@ -70,9 +70,13 @@ def test_velocity_limits_keep_the_ee_direction(tasks):
                                   base_damping=UNDAMPED)
     assert r.velocity_limited
     assert np.all(np.abs(r.velocity) <= limits * (1 + 1e-12))
-    assert r.base.scale == 0.0
     np.testing.assert_allclose(J @ r.velocity, r.ee.scale * xe, atol=1e-9)
     assert r.ee.scale == pytest.approx(0.5)
+    # The base level keeps the room the EE level leaves: v = s_1 J^+ x_e + s_2 c_2, s_2 in [0, 1].
+    unlimited = vamm.prioritized_velocity(J, Jb, xe, xb, ee_damping=UNDAMPED, base_damping=UNDAMPED).velocity
+    base = unlimited - primary
+    np.testing.assert_allclose(r.velocity, r.ee.scale * primary + r.base.scale * base, atol=1e-9)
+    assert 0.0 <= r.base.scale <= 1.0
 
 
 def test_two_level_stack_is_eq6_and_deeper_levels_respect_those_above(tasks):
