@@ -160,7 +160,8 @@ int main(int argc, char** argv) {
       result.max_door_angle() * 180.0 / double(EIGEN_PI), simulated, wall, factor, cpu, simulated / cpu);
   std::printf(
       "  CPU time per cycle: %.1f us = physics + measurement %.1f us, controller %.1f us, "
-      "sequencer + logging + loop %.1f us\n",
+      "sequencer + logging + loop %.1f us (the difference of separately timed parts: near 0, the "
+      "parts' own timing noise, which the replayed physics' colder caches can make negative)\n",
       cpu * per_cycle, physics * per_cycle, control * per_cycle, rest * per_cycle);
 
   double sway_wall = 0.0;
