@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "trial_log.hpp"
 #include "vamm/sim/door_trial.hpp"
 #endif
 
@@ -24,60 +25,18 @@ namespace vamm::python {
 namespace {
 
 using namespace vamm::sim;
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-template <typename Vector_>
-RowMatrix rows_of(const std::vector<Vector_>& rows) {
-  RowMatrix matrix(static_cast<Eigen::Index>(rows.size()), rows.empty() ? 0 : rows.front().size());
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    matrix.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
-  return matrix;
-}
-
-template <typename Scalar_>
-Eigen::VectorXd column_of(const std::vector<Scalar_>& values) {
-  Eigen::VectorXd result(static_cast<Eigen::Index>(values.size()));
-  for (std::size_t i = 0; i < values.size(); ++i) result(static_cast<Eigen::Index>(i)) = double(values[i]);
-  return result;
-}
 
 // The runner's log under the same keys as vamm.sim.run_trial returns it, and the door's outcome.
 py::dict result_to_dict(const DoorTrialResult& result) {
-  const TrialLog& log = result.log;
-  py::dict d;
-  d["time"] = column_of(log.time);
-  d["q"] = rows_of(log.q);
-  d["command"] = rows_of(log.command);
-  d["tool_pose"] = rows_of(log.tool_pose);
-  d["reference_pose"] = rows_of(log.reference_pose);
-  d["compliant_pose"] = rows_of(log.compliant_pose);
-  d["ee_error"] = rows_of(log.ee_error);
-  d["base_reference"] = rows_of(log.base_reference);
-  d["base_error"] = rows_of(log.base_error);
-  d["estimated_wrench"] = rows_of(log.estimated_wrench);
-  d["true_wrench"] = rows_of(log.true_wrench);
-  d["sensor_wrench"] = rows_of(log.sensor_wrench);
-  d["alpha"] = rows_of(log.alpha);
-  d["stiffness"] = rows_of(log.stiffness);
-  d["damping"] = rows_of(log.damping);
-  d["mass"] = rows_of(log.mass);
-  d["tank_energy"] = column_of(log.tank_energy);
-  d["door_angle"] = column_of(log.door_angle);
-  d["lever_angle"] = column_of(log.lever_angle);
-  d["clearance"] = column_of(log.clearance);
-  d["grasped"] = column_of(log.grasped);
-  d["latched"] = column_of(log.latched);
-  d["status"] = log.status;
-  d["diverged"] = log.diverged;
-  d["message"] = log.message;
+  py::dict d = trial_log::to_dict(result.log);
   // Phases as the Python trial numbers them: the index of the letter in "-ABCDE" (0: none).
   std::vector<int> phase;
   for (DoorPhase p : result.phase) {
     const char letter = phase_letter(p);
     phase.push_back(letter == '-' ? 0 : 1 + (letter - 'A'));
   }
-  d["phase"] = column_of(phase);
-  d["planned_path"] = rows_of(result.planned_path);
+  d["phase"] = trial_log::column(phase);
+  d["planned_path"] = trial_log::stack(result.planned_path);
   d["tare"] = result.tare;
   d["grasped_seen"] = result.grasped;
   d["latch_released"] = result.latch_released;

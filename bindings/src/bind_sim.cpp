@@ -22,6 +22,8 @@
 #include "vamm/mobile_manipulator.hpp"
 #include "vamm/sim/runner.hpp"
 #include "vamm/sim/simulation.hpp"
+
+#include "trial_log.hpp"
 #endif
 
 namespace py = pybind11;
@@ -228,7 +230,7 @@ void bind_simulation(py::module_& m) {
 }
 
 using Wmm = MobileManipulator<MecanumBase<double>, Chain<double, 7>>;
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using trial_log::RowMatrix;
 
 // The controller's model of the scene's robot: its mecanum base, the Gen3 chain, the mount of wmm.xml.
 Wmm model_of(const Simulation& sim) {
@@ -236,51 +238,6 @@ Wmm model_of(const Simulation& sim) {
   return Wmm(
       sim.mecanum_base(), gen3_chain<double>(g.tool_length),
       mount_from_xyz_yaw(g.mount_position.x(), g.mount_position.y(), g.mount_position.z(), g.mount_yaw));
-}
-
-template <typename Vector_>
-RowMatrix stack(const std::vector<Vector_>& rows) {
-  RowMatrix matrix(static_cast<Eigen::Index>(rows.size()), rows.empty() ? 0 : rows.front().size());
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    matrix.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
-  return matrix;
-}
-
-template <typename Scalar_>
-Eigen::VectorXd column(const std::vector<Scalar_>& values) {
-  Eigen::VectorXd result(static_cast<Eigen::Index>(values.size()));
-  for (std::size_t i = 0; i < values.size(); ++i) result(static_cast<Eigen::Index>(i)) = double(values[i]);
-  return result;
-}
-
-py::dict log_to_dict(const TrialLog& log) {
-  py::dict d;
-  d["time"] = column(log.time);
-  d["q"] = stack(log.q);
-  d["command"] = stack(log.command);
-  d["tool_pose"] = stack(log.tool_pose);
-  d["reference_pose"] = stack(log.reference_pose);
-  d["compliant_pose"] = stack(log.compliant_pose);
-  d["ee_error"] = stack(log.ee_error);
-  d["base_reference"] = stack(log.base_reference);
-  d["base_error"] = stack(log.base_error);
-  d["estimated_wrench"] = stack(log.estimated_wrench);
-  d["true_wrench"] = stack(log.true_wrench);
-  d["sensor_wrench"] = stack(log.sensor_wrench);
-  d["alpha"] = stack(log.alpha);
-  d["stiffness"] = stack(log.stiffness);
-  d["damping"] = stack(log.damping);
-  d["mass"] = stack(log.mass);
-  d["tank_energy"] = column(log.tank_energy);
-  d["door_angle"] = column(log.door_angle);
-  d["lever_angle"] = column(log.lever_angle);
-  d["clearance"] = column(log.clearance);
-  d["grasped"] = column(log.grasped);
-  d["latched"] = column(log.latched);
-  d["status"] = log.status;
-  d["diverged"] = log.diverged;
-  d["message"] = log.message;
-  return d;
 }
 
 template <typename Law_>
@@ -333,7 +290,7 @@ py::dict run_trial_py(Simulation& sim, const std::string& law, const Eigen::Ref<
     log = run_with<EnergyTankGains<double>>(sim, ee_pose, ee_twist, base, base_rate, options);
   else
     throw std::invalid_argument("vamm: gain law must be 'fixed', 'variable' or 'tank', not '" + law + "'");
-  return log_to_dict(log);
+  return trial_log::to_dict(log);
 }
 
 }  // namespace
