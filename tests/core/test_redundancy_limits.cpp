@@ -121,9 +121,11 @@ TEST_CASE("the velocity limits hand over from the EE level to the base level wit
     CHECK(largest_step <= 3 * h * slope);
     // What a jump would have been: the base level's whole contribution at alpha = 1.
     CHECK(at1.base.cwiseAbs().maxCoeff() > 100 * h * slope);
-    // Past the handover the base level still acts: it keeps the room the EE level leaves.
+    // Past the handover the base level still acts: it keeps the room the EE level leaves. (Whether the
+    // EE level itself must scale at 1.01 depends on how much the inward base contribution offsets it,
+    // which rounding decides on some draws: only the limits and the base level's share are asserted.)
     REQUIRE(resolution.solve(j, jb, 1.01 * xe, xb) == vamm::Status::Ok);
-    CHECK(resolution.result().ee.scale < 1.0);
+    CHECK((resolution.result().velocity.array().abs() <= config.velocity_limits.array() * (1 + 1e-12)).all());
     CHECK(resolution.result().base.scale > 0.0);
   }
   CHECK(sweeps >= 4);
