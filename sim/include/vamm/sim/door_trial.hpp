@@ -13,9 +13,10 @@
 // configuration-dependent bias would otherwise turn the tool through the orientation admittance).
 //
 // DoorTrialReference is the reference function of the runner (run_trial's reference(t, sim)); it reads
-// the events (grasp engaged, latch released) from the scene. run_door_trial adds what run_trial has no
-// hook for: the tared wrench into the controller and the end of the trial on the sequencer's event
-// (Done or Aborted) instead of a fixed duration. Python's vamm.experiments.door.trial() is the same
+// the events (grasp engaged, latch released) from the scene. run_door_trial runs the runner's own cycle
+// (detail::close_loop_cycle) and adds what run_trial has no hook for: the tared wrench into the
+// controller and the end of the trial on the sequencer's event (Done or Aborted) instead of a fixed
+// duration. Python's vamm.experiments.door.trial() is the same
 // logic through the bindings; tests/python/test_door_trial.py runs both on one layout.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -342,23 +343,7 @@ DoorTrialResult run_door_trial_with(Simulation& sim, const DoorTrialConfig& conf
     }
     if (reference.finished()) break;
     const Measurement& m = sim.measurement();
-    const Status status =
-        controller.step(m.q, Wrench<double>(reference.tared(m.estimated_wrench)), target.ee,
-                        Twist<double>(target.ee_twist), target.base, target.base_rate, sim.control_period());
-    if (!ok(status)) {
-      log.status = status;
-      log.message = std::string("controller step at t = ") + std::to_string(t) + " s: " + to_string(status);
-      break;
-    }
-    sim.command(controller.model().base(), controller.command());
-    try {
-      sim.step();
-    } catch (const DivergenceError& e) {
-      log.diverged = true;
-      log.message = e.what();
-      break;
-    }
-    log_cycle(log, sim, controller, target, t);
+    if (!close_loop_cycle(sim, controller, m.q, reference.tared(m.estimated_wrench), target, t, log)) break;
     result.phase.push_back(reference.phase());
   }
   result.tare = reference.tare();

@@ -141,6 +141,35 @@ void log_cycle(TrialLog& log, const Simulation& sim, const Controller_& controll
   log.latched.push_back(sim.latched() ? 1 : 0);
 }
 
+// One closed-loop cycle once the references are known: controller.step on the encoders q and the
+// measured wrench -> wheel and joint speeds through the base model's G -> one control period of physics
+// -> the log row. Returns false, with the log's status or divergence filled in, when the trial must stop.
+template <typename Controller_>
+bool close_loop_cycle(Simulation& sim, Controller_& controller, const Coordinates& q, const Vector6& wrench,
+                      const TrialReference& target, double t, TrialLog& log) {
+  using Scalar = typename Controller_::Scalar;
+  const Status status = controller.step(
+      q.template cast<Scalar>(), Wrench<Scalar>(wrench.template cast<Scalar>()),
+      Pose<Scalar>{target.ee.position.template cast<Scalar>(), target.ee.orientation.template cast<Scalar>()},
+      Twist<Scalar>(target.ee_twist.template cast<Scalar>()), target.base.template cast<Scalar>(),
+      target.base_rate.template cast<Scalar>(), Scalar(sim.control_period()));
+  if (!ok(status)) {
+    log.status = status;
+    log.message = std::string("controller step at t = ") + std::to_string(t) + " s: " + to_string(status);
+    return false;
+  }
+  sim.command(controller.model().base(), controller.command().template cast<double>());
+  try {
+    sim.step();
+  } catch (const DivergenceError& e) {
+    log.diverged = true;
+    log.message = e.what();
+    return false;
+  }
+  log_cycle(log, sim, controller, target, t);
+  return true;
+}
+
 }  // namespace detail
 
 // Runs one trial from the simulation's present state. reference(t, sim) -> TrialReference is called
@@ -149,7 +178,6 @@ void log_cycle(TrialLog& log, const Simulation& sim, const Controller_& controll
 template <typename Controller_, typename ReferenceFn_>
 TrialLog run_trial(Simulation& sim, Controller_& controller, ReferenceFn_&& reference,
                    const RunnerOptions& options) {
-  using Scalar = typename Controller_::Scalar;
   TrialLog log;
   sim.set_auto_grasp(options.auto_grasp);
   const double dt = sim.control_period();
@@ -160,26 +188,7 @@ TrialLog run_trial(Simulation& sim, Controller_& controller, ReferenceFn_&& refe
     // The encoders are read now; the wrench is the latest measured one, a cycle old (see Simulation).
     const Measurement& m = sim.measurement();
     const Vector6& wrench = options.use_true_wrench ? m.true_wrench : m.estimated_wrench;
-    const Status status = controller.step(
-        sim.q().template cast<Scalar>(), Wrench<Scalar>(wrench.template cast<Scalar>()),
-        Pose<Scalar>{target.ee.position.template cast<Scalar>(),
-                     target.ee.orientation.template cast<Scalar>()},
-        Twist<Scalar>(target.ee_twist.template cast<Scalar>()), target.base.template cast<Scalar>(),
-        target.base_rate.template cast<Scalar>(), Scalar(dt));
-    if (!ok(status)) {
-      log.status = status;
-      log.message = std::string("controller step at t = ") + std::to_string(t) + " s: " + to_string(status);
-      break;
-    }
-    sim.command(controller.model().base(), controller.command().template cast<double>());
-    try {
-      sim.step();
-    } catch (const DivergenceError& e) {
-      log.diverged = true;
-      log.message = e.what();
-      break;
-    }
-    detail::log_cycle(log, sim, controller, target, t);
+    if (!detail::close_loop_cycle(sim, controller, sim.q(), wrench, target, t, log)) break;
   }
   return log;
 }
