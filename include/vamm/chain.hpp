@@ -138,7 +138,8 @@ class Chain {
     Transform pose = Transform::Identity();
     for (int i = 0; i < count_; ++i) {
       const Joint& joint = joints_[index(i)];
-      pose = pose * joint.origin;
+      pose.translation() += pose.linear().lazyProduct(joint.origin.translation());
+      pose.linear() = pose.linear().lazyProduct(joint.origin.linear()).eval();
       if (z_axis_[index(i)]) {
         // Revolute about the frame's own z (every Gen3 joint): R Rz(q) turns only the first two columns,
         // and the axis is the third; 12 multiply-adds instead of an axis-angle matrix and a 3x3 product.

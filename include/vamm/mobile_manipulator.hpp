@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
@@ -34,11 +35,19 @@ inline constexpr BaseTaskRows<2> kBasePositionTask{{0, 1}};
 // x, y, theta: the base pose held as in the door experiment (Sec. 4.4).
 inline constexpr BaseTaskRows<3> kBasePoseTask{{0, 1, 2}};
 
-// Pose of the arm's root frame on the base: a translation (its z is the mount height) and a yaw.
+// Pose of the arm's root frame on the base: a translation (its z is the mount height) and a yaw. Also
+// the planar base pose of every cycle, so it is built from one sine and cosine (transform_from_xyz_rpy
+// would take three angle-axis rotations and two matrix products for the same matrix).
 template <typename Scalar_>
 Eigen::Transform<Scalar_, 3, Eigen::Isometry> mount_from_xyz_yaw(Scalar_ x, Scalar_ y, Scalar_ z,
                                                                  Scalar_ yaw) noexcept {
-  return transform_from_xyz_rpy<Scalar_>(x, y, z, Scalar_(0), Scalar_(0), yaw);
+  const Scalar_ c = std::cos(yaw);
+  const Scalar_ s = std::sin(yaw);
+  Eigen::Transform<Scalar_, 3, Eigen::Isometry> transform =
+      Eigen::Transform<Scalar_, 3, Eigen::Isometry>::Identity();
+  transform.linear() << c, -s, Scalar_(0), s, c, Scalar_(0), Scalar_(0), Scalar_(0), Scalar_(1);
+  transform.translation() << x, y, z;
+  return transform;
 }
 
 template <typename Base_, typename Chain_>

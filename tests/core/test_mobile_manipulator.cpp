@@ -66,6 +66,15 @@ struct RailCart {
 
 }  // namespace
 
+TEST_CASE("the planar mount and base pose is the rpy transform with zero roll and pitch") {
+  for (const double yaw : {0.0, 0.3, -2.0, 3.1}) {
+    const Eigen::Isometry3d planar = vamm::mount_from_xyz_yaw(0.2, -0.05, 0.35, yaw);
+    const Eigen::Isometry3d rpy = vamm::transform_from_xyz_rpy(0.2, -0.05, 0.35, 0.0, 0.0, yaw);
+    CHECK(planar.matrix().isApprox(rpy.matrix(), 1e-15));
+    CHECK((planar.linear().transpose() * planar.linear()).isIdentity(1e-15));
+  }
+}
+
 TEST_CASE("sizes: q has 10 entries for the Gen3; v has 11 on mecanum, 9 on differential drive, 10 on omni") {
   const auto arm = vamm::gen3_chain<double>();
   STATIC_REQUIRE(MecanumWmm::kCoordinates == 10);
