@@ -11,11 +11,22 @@
   does not also collide with the lever: otherwise a bar held up to the 1 cm capture tolerance off centre
   lies in or against a finger box, and that rigid contact in parallel with the weld jammed the swing at
   about 28 deg with transients of 80-200 N. The tool still collides with the panel and the walls.
+  vamm_grip_closing_time 0.25 s: the grip does not hold at full strength the instant the weld engages; its
+  strength rises from 0 to 1 along a minimum-jerk profile over this time and scales the weld's force
+  (the harness scales solimp d by it, the solref time constant by its inverse and the damping ratio by
+  its square root, which leaves MuJoCo's reference stiffness and damping as they are). A parallel gripper of the Robotiq 2F-85 class closes at up to
+  150 mm/s, so its fingers cover the 2 cm from an open approach to the 20 mm bar in about 0.13 s and then
+  squeeze; 0.25 s is that travel and the build-up of the grip force. An instant full-strength weld
+  instead stops at once whatever relative motion the tool still has (a few cm/s and deg/s on arrival),
+  and that showed as 10 ms spikes of 20-40 N and up to 20 N m on engagement.
 -->
 <mujoco model="vamm_grasp">
   <contact>
     <exclude body1="tool" body2="lever"/>
   </contact>
+  <custom>
+    <numeric name="vamm_grip_closing_time" data="0.25"/>
+  </custom>
   <equality>
     <weld name="grasp" body1="tool" body2="lever" active="false" solref="0.01 1"/>
   </equality>

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "robot_model.hpp"
+#include "vamm/detail/minimum_jerk.hpp"
 
 namespace vamm::sim {
 
@@ -149,10 +150,9 @@ Simulation::Simulation(Physics physics, const SimulationOptions& options, const 
   const double ratio = options_.control_period / physics_.timestep();
   substeps_ = static_cast<int>(std::lround(ratio));
   if (substeps_ < 1 || std::abs(ratio - substeps_) > 1e-9)
-    throw SimulationError("'" + physics_.source() + "': control_period = " +
-                          std::to_string(options_.control_period) +
-                          " s must be a whole multiple of the model's timestep " +
-                          std::to_string(physics_.timestep()) + " s");
+    throw SimulationError(
+        "'" + physics_.source() + "': control_period = " + std::to_string(options_.control_period) +
+        " s must be a whole multiple of the model's timestep " + std::to_string(physics_.timestep()) + " s");
   if (options_.torque_noise.delay_cycles < 0)
     throw SimulationError("'" + physics_.source() + "': torque_noise.delay_cycles = " +
                           std::to_string(options_.torque_noise.delay_cycles) + " must be >= 0");
@@ -221,6 +221,15 @@ void Simulation::bind_elements() {
   const std::vector<double> tolerance = numeric(physics_, "vamm_grasp_tolerance", 2);
   grasp_tolerance_distance_ = tolerance[0];
   grasp_tolerance_angle_ = tolerance[1];
+  set_grip_closing_time(numeric(physics_, "vamm_grip_closing_time", 1)[0]);
+  for (int i = 0; i < 2; ++i) {
+    grasp_solref_[i] = m->eq_solref[mjNREF * grasp_eq_ + i];
+    grasp_impedance_[i] = m->eq_solimp[mjNIMP * grasp_eq_ + i];
+  }
+  if (!(grasp_solref_[0] > 0.0))
+    throw SimulationError("'" + physics_.source() +
+                          "': the grasp weld's solref must be a time constant (> 0), not " +
+                          std::to_string(grasp_solref_[0]));
 }
 
 void Simulation::read_geometry() {
@@ -339,6 +348,7 @@ void Simulation::before_dynamics() {
   mjModel* m = physics_.model();
   mjData* d = physics_.data();
   if (auto_grasp_ && has_door() && !grasped()) try_grasp();
+  if (grasped()) update_grip();
 
   Vector6 wrench = applied_wrench_;
   if (operator_) {
@@ -643,8 +653,41 @@ bool Simulation::try_grasp() {
   data[8] = relative_orientation.y();
   data[9] = relative_orientation.z();
   m->eq_active[grasp_eq_] = 1;
+  grasp_engaged_at_ = time();
+  update_grip();
   physics_.synchronize();
   return true;
+}
+
+double Simulation::grip_strength() const {
+  if (!grasped()) return 0.0;
+  return vamm::detail::minimum_jerk(time() - grasp_engaged_at_, grip_closing_time_).progress;
+}
+
+void Simulation::set_grip_closing_time(double seconds) {
+  if (!(seconds >= 0.0) || !std::isfinite(seconds))
+    throw SimulationError("'" + physics_.source() + "': grip closing time " + std::to_string(seconds) +
+                          " s must be finite and >= 0");
+  grip_closing_time_ = seconds;
+}
+
+// MuJoCo's soft constraint: a1 + d (b v + k r) = (1 - d) a0, with impedance d (solimp), b = 2 / (d_max tc)
+// and k = d / (d_max tc zeta)^2 (solref tc, zeta), so the constraint force m (a1 - a0) is
+// -m (d a0 + d b v + d k r). Scaling d by the strength s, tc by 1 / s and zeta by sqrt(s) leaves b and
+// k as they are and scales d, d b and d k, so the whole force, by s: a grip of strength s pulls with s
+// times the force of the full grip in the same state. (Scaling d alone would leave d b and d k, and with
+// them the hold on the relative velocity, at full strength.) s is floored at 2e-4, above MuJoCo's
+// smallest impedance mjMINIMP = 1e-4.
+void Simulation::update_grip() {
+  constexpr double kWeakestGrip = 2e-4;
+  const double strength = std::max(grip_strength(), kWeakestGrip);
+  mjModel* m = physics_.model();
+  mjtNum* impedance = m->eq_solimp + mjNIMP * grasp_eq_;
+  mjtNum* reference = m->eq_solref + mjNREF * grasp_eq_;
+  impedance[0] = strength * grasp_impedance_[0];
+  impedance[1] = strength * grasp_impedance_[1];
+  reference[0] = grasp_solref_[0] / strength;
+  reference[1] = grasp_solref_[1] * std::sqrt(strength);
 }
 
 void Simulation::release_grasp() {

@@ -168,6 +168,73 @@ TEST_CASE("the grasp engages only within 1 cm and 5 degrees of the grasp frame")
   CHECK_FALSE(sim.grasped());
 }
 
+// Largest grasp force within `window` s after engaging on a tool that arrives at 3 cm/s along its z axis
+// (into the latched door) and is then held where it engaged, as phase C holds the grasp pose.
+double engagement_peak_force(Simulation& sim, double window) {
+  grasp_configuration(sim);
+  const Vector6 arrival =
+      (Vector6() << 0.03 * sim.tool_pose().orientation.toRotationMatrix().col(2), Eigen::Vector3d::Zero())
+          .finished();
+  const vamm::sim::ArmVector approach =
+      sim.arm_jacobian().jacobiSvd(Eigen::ComputeFullU | Eigen::ComputeFullV).solve(arrival);
+  for (int k = 0; k < 100; ++k) {
+    sim.set_arm_velocities(approach);
+    sim.step();
+  }
+  REQUIRE(sim.try_grasp());
+  const vamm::sim::ArmVector engaged_at = sim.arm_positions();
+  double peak = 0.0;
+  for (int k = 0; k < int(window / sim.control_period()); ++k) {
+    hold(sim, engaged_at);
+    sim.step();
+    peak = std::max(peak, sim.measurement().grasp_wrench.head<3>().norm());
+  }
+  return peak;
+}
+
+TEST_CASE("the grip builds over the gripper's closing time instead of stopping the tool at once") {
+  Simulation sim(door_only(), options());
+  REQUIRE(sim.grip_closing_time() == 0.25);  // grasp.xml
+  const mjModel* m = sim.physics().model();
+  const int weld = mj_name2id(m, mjOBJ_EQUALITY, "grasp");
+  const double full_impedance[2] = {0.9, 0.95};  // MuJoCo's default solimp, which grasp.xml keeps
+  CHECK(sim.grip_strength() == 0.0);
+
+  // The strength follows the minimum-jerk profile: 0 at engagement, 1/2 halfway, 1 from the closing time.
+  grasp_configuration(sim);
+  const vamm::sim::ArmVector arm = sim.arm_positions();
+  REQUIRE(sim.try_grasp());
+  CHECK(sim.grip_strength() == 0.0);
+  for (int k = 0; k < 125; ++k) {
+    hold(sim, arm);
+    sim.step();
+  }
+  CHECK(sim.grip_strength() == Approx(0.5).margin(1e-9));
+  for (int k = 0; k < 200; ++k) {
+    hold(sim, arm);
+    sim.step();
+  }
+  CHECK(sim.grip_strength() == 1.0);
+  CHECK(m->eq_solref[mjNREF * weld] == Approx(0.01).epsilon(1e-12));  // grasp.xml's solref 0.01 1
+  CHECK(m->eq_solref[mjNREF * weld + 1] == Approx(1.0).epsilon(1e-12));
+  CHECK(m->eq_solimp[mjNIMP * weld] == Approx(full_impedance[0]).epsilon(1e-12));
+  CHECK(m->eq_solimp[mjNIMP * weld + 1] == Approx(full_impedance[1]).epsilon(1e-12));
+  sim.release_grasp();
+  CHECK(sim.grip_strength() == 0.0);
+
+  // Engaged on a tool still moving at 3 cm/s, an instant full-strength weld stops it within its 10 ms
+  // time constant: a spike. The closing grip takes the same motion up over its closing time.
+  const double closing = engagement_peak_force(sim, 0.03);
+  sim.set_grip_closing_time(0.0);
+  const double instant = engagement_peak_force(sim, 0.03);
+  INFO("peak grasp force in the first 30 ms: closing grip " << closing << " N, instant " << instant << " N");
+  CHECK(instant > 5.0);
+  CHECK(closing < 0.2 * instant);
+
+  CHECK_THROWS_WITH(sim.set_grip_closing_time(-0.1), Catch::Contains("-0.1"));
+  CHECK_THROWS_WITH(sim.set_grip_closing_time(std::nan("")), Catch::Contains("finite"));
+}
+
 TEST_CASE("an engaged grasp transmits force to the lever without a spike") {
   Simulation sim(door_only(), options());
   vamm::sim::Coordinates q = grasp_configuration(sim);

@@ -201,6 +201,12 @@ class Simulation {
   bool try_grasp();
   void release_grasp();
   bool grasped() const;
+  // The grip builds from 0 to full strength (its constraint force) along a minimum-jerk profile over the
+  // closing time after it engages (the scene's vamm_grip_closing_time; 0 = at once), as a gripper's
+  // fingers close and squeeze. grip_strength() is 0 while not grasped.
+  double grip_strength() const;
+  double grip_closing_time() const noexcept { return grip_closing_time_; }
+  void set_grip_closing_time(double seconds);  // throws SimulationError unless finite and >= 0
   // Engage the grasp by itself as soon as the tool comes within tolerance.
   void set_auto_grasp(bool enabled) { auto_grasp_ = enabled; }
 
@@ -233,6 +239,7 @@ class Simulation {
   void place_door(const DoorPlacement& placement);
   void clear_history();
   void before_dynamics();
+  void update_grip();
   void after_dynamics(bool last_of_period);
   void update_latch();
   void measure();
@@ -291,6 +298,10 @@ class Simulation {
   double latch_engage_ = 0.0;
   double grasp_tolerance_distance_ = 0.0;
   double grasp_tolerance_angle_ = 0.0;
+  double grip_closing_time_ = 0.0;
+  double grasp_solref_[2] = {0.0, 0.0};     // the weld's solref time constant, damping ratio at full strength
+  double grasp_impedance_[2] = {0.0, 0.0};  // and its solimp d_min, d_max (grasp.xml)
+  double grasp_engaged_at_ = 0.0;
 };
 
 }  // namespace vamm::sim
