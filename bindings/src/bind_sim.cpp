@@ -223,6 +223,11 @@ void bind_simulation(py::module_& m) {
       .def("try_grasp", &Simulation::try_grasp)
       .def("release_grasp", &Simulation::release_grasp)
       .def("set_auto_grasp", &Simulation::set_auto_grasp, py::arg("enabled"))
+      .def_property("grip_closing_time", &Simulation::grip_closing_time, &Simulation::set_grip_closing_time,
+                    "Seconds over which the grip builds to full strength after the weld engages (0: at once); "
+                    "a negative or non-finite value raises SimulationError.")
+      .def_property_readonly("grip_strength", &Simulation::grip_strength,
+                             "The grip's strength in [0, 1] (minimum-jerk over the closing time); 0 when not grasped.")
       .def_property_readonly("base_obstacle_clearance", &Simulation::base_obstacle_clearance)
       .def_property_readonly("geometry", &Simulation::geometry)
       .def_property_readonly("timestep", [](const Simulation& sim) { return sim.physics().timestep(); })

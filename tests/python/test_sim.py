@@ -3,6 +3,7 @@ independent references (the paper's x_e0, the kinematic integral of G, the appli
 spring-damper law of the operator)."""
 
 import math
+import pathlib
 
 import numpy as np
 import pytest
@@ -115,6 +116,23 @@ def test_the_grasp_refuses_out_of_tolerance():
     assert sim.grasp_distance > 1.0
     assert not sim.try_grasp()
     assert not sim.grasped
+
+
+def test_the_grip_closing_time_comes_from_the_scene_and_is_validated():
+    import xml.etree.ElementTree as ET
+
+    grasp_xml = ET.parse(pathlib.Path(vs.models_dir()) / "grasp.xml")
+    stated = float(grasp_xml.find(".//numeric[@name='vamm_grip_closing_time']").get("data"))
+    sim = vs.load("door")
+    assert sim.grip_closing_time == stated
+    assert sim.grip_strength == 0.0  # not grasped
+    sim.grip_closing_time = 0.0
+    assert sim.grip_closing_time == 0.0
+    with pytest.raises(vs.SimulationError, match="-0.5"):
+        sim.grip_closing_time = -0.5
+    with pytest.raises(ValueError, match="finite"):
+        sim.grip_closing_time = float("inf")
+    assert sim.grip_closing_time == 0.0  # the bad values changed nothing
 
 
 def test_errors_are_python_exceptions():
