@@ -286,6 +286,7 @@ void Simulation::clear_history() {
     m->eq_active[latch_eq_] = 1;
     m->eq_data[mjNEQDATA * latch_eq_] = 0.0;
     m->eq_active[grasp_eq_] = 0;
+    scale_grip(1.0);
   }
   base_rate_targets_.setZero();
   arm_velocity_targets_.setZero();
@@ -680,7 +681,10 @@ void Simulation::set_grip_closing_time(double seconds) {
 // smallest impedance mjMINIMP = 1e-4.
 void Simulation::update_grip() {
   constexpr double kWeakestGrip = 2e-4;
-  const double strength = std::max(grip_strength(), kWeakestGrip);
+  scale_grip(std::max(grip_strength(), kWeakestGrip));
+}
+
+void Simulation::scale_grip(double strength) {
   mjModel* m = physics_.model();
   mjtNum* impedance = m->eq_solimp + mjNIMP * grasp_eq_;
   mjtNum* reference = m->eq_solref + mjNREF * grasp_eq_;
@@ -693,6 +697,7 @@ void Simulation::update_grip() {
 void Simulation::release_grasp() {
   if (!grasped()) return;
   physics_.model()->eq_active[grasp_eq_] = 0;
+  scale_grip(1.0);  // the model's own weld parameters again
   physics_.synchronize();
 }
 

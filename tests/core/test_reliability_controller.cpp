@@ -3,7 +3,7 @@
 // with an error status and a zero command (the estimator keeps its last estimate instead: it commands
 // nothing, and a wrench that jumped to zero would itself push the admittance), the state is left as it
 // was, and a twin run that sees one bad input before every good one ends bit for bit where the clean
-// run ends.
+// run ends. Finite inputs whose products overflow are refused the same way.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -69,32 +69,41 @@ CycleInputs good_cycle(int k, const vamm::Posed& start) {
   return in;
 }
 
-constexpr int kCycleSpoilings = 10 + 6 + 3 + 4 + 6 + 2 + 2 + 5;
+// Every coefficient of the cycle's vector inputs: q, the wrench, the reference position and quaternion,
+// the twist, the base reference and its rate.
+constexpr int kCoefficients = 10 + 6 + 3 + 4 + 6 + 2 + 2;
 
-// The k-th way of spoiling a cycle's inputs, and the status it must give.
-vamm::Status spoil(CycleInputs& in, int which) {
-  const double bad = bad_value(which);
+void set_coefficient(CycleInputs& in, int which, double value) {
   int i = which;
   if (i < 10) {
-    in.q(i) = bad;
+    in.q(i) = value;
   } else if ((i -= 10) < 6) {
-    in.wrench(i) = bad;
+    in.wrench(i) = value;
   } else if ((i -= 6) < 3) {
-    in.reference.position(i) = bad;
+    in.reference.position(i) = value;
   } else if ((i -= 3) < 4) {
-    in.reference.orientation.coeffs()(i) = bad;
+    in.reference.orientation.coeffs()(i) = value;
   } else if ((i -= 4) < 6) {
-    in.twist(i) = bad;
+    in.twist(i) = value;
   } else if ((i -= 6) < 2) {
-    in.base(i) = bad;
-  } else if ((i -= 2) < 2) {
-    in.base_rate(i) = bad;
+    in.base(i) = value;
   } else {
-    const double steps[] = {0.0, -1e-3, kNaN, kInf, -kInf};
-    in.dt = steps[i - 2];
-    return vamm::Status::InvalidTimeStep;
+    in.base_rate(i - 2) = value;
   }
-  return vamm::Status::NonFiniteInput;
+}
+
+constexpr int kCycleSpoilings = kCoefficients + 5;
+
+// The k-th way of spoiling a cycle's inputs (a non-finite coefficient, then five bad dt), and the status
+// it must give.
+vamm::Status spoil(CycleInputs& in, int which) {
+  if (which < kCoefficients) {
+    set_coefficient(in, which, bad_value(which));
+    return vamm::Status::NonFiniteInput;
+  }
+  const double steps[] = {0.0, -1e-3, kNaN, kInf, -kInf};
+  in.dt = steps[which - kCoefficients];
+  return vamm::Status::InvalidTimeStep;
 }
 
 template <typename C>
@@ -150,21 +159,57 @@ TEMPLATE_TEST_CASE("the controller refuses every non-finite input and bad dt and
   CHECK(clean.admittance().error().position.norm() > 1e-5);
 }
 
-TEST_CASE("the controller refuses a finite wrench that overflows the admittance, with a zero command") {
+// Finite but absurd inputs: a coefficient whose square overflows (a reference twist of 1e300, a wrench, a
+// pose, a configuration or a base reference) is refused with Status::NumericalFailure and a zero command
+// before anything changes, and the next good cycle continues as if the bad one never came.
+TEST_CASE("the controller refuses a finite input whose products overflow, commands zero, changes nothing") {
   using Controller = vamm::Controller<Wmm, vamm::VariableGains<double>>;
-  Controller controller(make_wmm(), Controller::Config{});
   Wmm at_q0 = make_wmm();
+  Coordinates q0;
+  q0 << 0, 0, 0, vamm::gen3_q0<double>();
+  REQUIRE(at_q0.update(q0) == vamm::Status::Ok);
   const vamm::Posed start{at_q0.ee_pose().translation(), Eigen::Quaterniond(at_q0.ee_pose().linear())};
-  controller.reset(start);
-  REQUIRE(step(controller, good_cycle(0, start)) == vamm::Status::Ok);
-  for (int axis = 0; axis < 6; ++axis) {
-    CycleInputs huge = good_cycle(1, start);
-    huge.wrench(axis) = 1e300;
-    const Controller before = controller;
-    REQUIRE(step(controller, huge) == vamm::Status::NumericalFailure);
-    REQUIRE(controller.command().isZero(0.0));
-    REQUIRE(same_pose(controller.admittance().compliant_pose(), before.admittance().compliant_pose()));
+  Controller clean(make_wmm(), Controller::Config{});
+  clean.reset(start);
+  Controller injected = clean;
+  // 1e300 squared is far beyond the largest double (1.8e308); so is 2e154 squared (4e308).
+  const double huge_values[] = {1e300, -1e300, 2e154, std::numeric_limits<double>::max()};
+  int k = 0;
+  for (double huge : huge_values) {
+    for (int which = 0; which < kCoefficients; ++which, ++k) {
+      INFO("value " << huge << ", coefficient " << which);
+      const CycleInputs in = good_cycle(k, start);
+      CycleInputs bad = in;
+      set_coefficient(bad, which, huge);
+      const Controller before = injected;
+      REQUIRE(step(injected, bad) == vamm::Status::NumericalFailure);
+      REQUIRE(injected.command().isZero(0.0));
+      REQUIRE(same_controller_state(injected, before));
+
+      REQUIRE(step(clean, in) == vamm::Status::Ok);
+      REQUIRE(step(injected, in) == vamm::Status::Ok);
+      REQUIRE(same_bytes(injected.command(), clean.command()));
+      REQUIRE(same_controller_state(injected, clean));
+    }
   }
+  CHECK(clean.command().norm() > 1e-3);  // the compared runs did move
+}
+
+TEST_CASE("large but representable inputs still run: the refusal is about overflow, not size") {
+  using Controller = vamm::Controller<Wmm, vamm::VariableGains<double>>;
+  Wmm at_q0 = make_wmm();
+  Coordinates q0;
+  q0 << 0, 0, 0, vamm::gen3_q0<double>();
+  REQUIRE(at_q0.update(q0) == vamm::Status::Ok);
+  const vamm::Posed start{at_q0.ee_pose().translation(), Eigen::Quaterniond(at_q0.ee_pose().linear())};
+  Controller controller(make_wmm(), Controller::Config{});
+  controller.reset(start);
+  CycleInputs in = good_cycle(1, start);
+  in.twist(0) = 1e3;  // 1 km/s: absurd for the robot, but its square is representable
+  REQUIRE(step(controller, in) == vamm::Status::Ok);
+  // The velocity limits hold the command within the model's bounds (wheels 20 rad/s, Gen3 joints).
+  const auto& limits = controller.model().input_velocity_limits();
+  CHECK((controller.command().array().abs() <= limits.array() * (1 + 1e-12)).all());
 }
 
 namespace {

@@ -240,6 +240,7 @@ class Simulation {
   void clear_history();
   void before_dynamics();
   void update_grip();
+  void scale_grip(double strength);
   void after_dynamics(bool last_of_period);
   void update_latch();
   void measure();
