@@ -45,10 +45,13 @@ test-cpp: build
 test-python: wheel
 	$(VENV_PYTHON) -m pytest -q tests/python
 
-# The C++ suite again under AddressSanitizer + UndefinedBehaviorSanitizer. The one suppression is a leak
-# inside urdfdom 3.0 on malformed descriptions (tests/fuzz/lsan.supp), not in vamm.
+# The C++ suite again under AddressSanitizer + UndefinedBehaviorSanitizer. The suppressions are leaks
+# inside urdfdom 3.0 (on malformed descriptions) and libOSMesa (tests/fuzz/lsan.supp), not in vamm.
+# -O1 -g1 (line tables, enough for the sanitizers' stack traces) instead of RelWithDebInfo's -O2 -g: full
+# debug information of the Eigen-heavy tests is most of their compile time under the sanitizers.
 test-asan: deps
-	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVAMM_SANITIZE=ON -DVAMM_WERROR=$(WERROR) \
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
+	  -DVAMM_SANITIZE=ON -DVAMM_WERROR=$(WERROR) \
 	  -DVAMM_BUILD_PYTHON=OFF -DVAMM_BUILD_BENCHMARKS=OFF -DVAMM_BUILD_EXAMPLES=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp \
