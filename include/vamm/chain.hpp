@@ -138,6 +138,7 @@ class Chain {
     Transform pose = Transform::Identity();
     for (int i = 0; i < count_; ++i) {
       const Joint& joint = joints_[index(i)];
+      // pose * origin as rotation and translation: Eigen's transform product costs more per joint.
       pose.translation() += pose.linear().lazyProduct(joint.origin.translation());
       pose.linear() = pose.linear().lazyProduct(joint.origin.linear()).eval();
       if (z_axis_[index(i)]) {
