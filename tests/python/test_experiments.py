@@ -88,10 +88,12 @@ def test_estimation_schema_and_errors(tmp_path):
     # The pushes reach several newtons, so the errors are measured against a real signal.
     assert min(summary["sensor_force_peak_n"]) > 3.0
     assert all(np.less_equal(summary["force_max_error_n"], [5.33, 5.16, 2.41]))
-    # The estimator's low-pass removes part of the raw estimate's error (the RMS of Table 3 is met on
-    # x and y; z, where joint biases alias into the vertical force at q0, is reported, not asserted).
+    # The estimator's low-pass removes part of the raw estimate's error, and the tare before contact the
+    # constant part of the sensor bias and model error: Table 3's force RMS is met on every axis.
     assert all(np.less(summary["force_rms_error_n"], summary["raw_force_rms_error_n"]))
-    assert all(np.less_equal(summary["force_rms_error_n"][:2], [1.57, 1.79]))
+    assert all(np.less_equal(summary["force_rms_error_n"], [1.57, 1.79, 0.92]))
+    assert sum(summary["torque_rms_error_nm"]) < sum(summary["untared_torque_rms_error_nm"])
+    assert sum(summary["force_rms_error_n"]) < sum(summary["untared_force_rms_error_n"])
     # RMS never exceeds the maximum of the same error.
     assert all(np.less_equal(summary["force_rms_error_n"], summary["force_max_error_n"]))
 

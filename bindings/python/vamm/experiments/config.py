@@ -49,6 +49,13 @@ CONFIG = {
         # The harness's default sensor model (bias, noise, one cycle delay, 5 % mass and 5 mm COM errors).
         "duration_s": 24.0,
         "trials": 4,
+        # The estimate is tared (zeroed) at rest over this window, before the hand takes the tool at its
+        # end: what one does with a wrist sensor or a joint-torque wrench estimate before contact, and what
+        # the door trial does before the grasp. It removes the constant part of the sensor bias and of the
+        # model error at q0; what stays is noise, delay and the model error's change as the arm moves.
+        # The window starts after the estimator's low-pass has settled from rest (0.3 s) and ends before
+        # the first push (1.0 s).
+        "tare_window_s": [0.3, 0.8],
         # A sequence of pushes, each a minimum-jerk excursion of the hand's anchor and back: force
         # excursions of 10-30 N and torques of 0.3-1 N m, what an operator applies to feel the compliance.
         "push_m": 0.02,  # anchor stroke of each translational push

@@ -2,8 +2,10 @@
 wrist force/torque sensor while an operator pushes and twists the tool and the admittance (Table 2,
 zero desired wrench and a fixed reference) lets it yield. The harness's default sensor model applies:
 joint-torque bias, noise and a one-cycle delay, and the robot's own model off by 5 % in mass and 5 mm
-in centre of mass. Beside the estimator's error, the error that the injected torque-sensor errors
-alone map to at the tool, (J^T)^+ (tau_sensor - tau_true), shows what the estimator adds to them."""
+in centre of mass. The estimate is tared at rest before the hand takes the tool (config
+"tare_window_s"). Beside the estimator's error, the error that the injected torque-sensor errors alone map
+to at the tool, (J^T)^+ (tau_sensor - tau_true), tared over the same window, shows what the estimator adds
+to them; the untared estimate's errors are reported too."""
 
 import numpy as np
 
@@ -55,38 +57,51 @@ def trial(spec):
                                  ee_tracking_gain=cfg["tracking"]["ee_tracking_gain"],
                                  base_tracking_gain=cfg["tracking"]["base_tracking_gain"])
     controller.reset(p0, quat0)
-    grab_p, grab_q = (np.asarray(a).copy() for a in sim.tool_pose)
     dt = sim.control_period
     steps = int(round(duration / dt))
     log = {k: np.zeros((steps, n)) for k, n in
-           [("t", 1), ("sensor", 6), ("true", 6), ("estimated", 6), ("estimated_raw", 6),
-            ("tau_error", 7), ("jacobian", 42)]}
+           [("t", 1), ("sensor", 6), ("true", 6), ("estimated", 6), ("estimated_untared", 6),
+            ("estimated_raw", 6), ("tau_error", 7), ("jacobian", 42)]}
     zero_twist = np.zeros(6)
+    tare_from, tare_until = ec["tare_window_s"]
+    tare_sum, tare_count, tare = np.zeros(6), 0, None
+    grab_p = grab_q = None
     for k in range(steps):
         t = sim.time
         position, orientation = sim.tool_pose
         twist = sim.tool_twist
-        offset, rate = anchor_offset(pushes, t)
-        anchor_q = common.quat_mul(common.quat_from_axis_angle([1, 0, 0], 0.0) if not offset[3:].any()
-                                   else common.quat_from_axis_angle(offset[3:], np.linalg.norm(offset[3:])),
-                                   grab_q)
-        wrench = np.zeros(6)
-        wrench[:3] = grip["k"] * (grab_p + offset[:3] - position) + grip["d"] * (rate[:3] - twist[:3])
-        wrench[3:] = (grip["kr"] * common.rotation_vector(common.quat_mul(anchor_q, common.conjugate(orientation)))
-                      + grip["dr"] * (rate[3:] - twist[3:]))
-        sim.apply_tool_wrench(wrench)
         m = sim.measurement
-        status = controller.step(m.q, m.estimated_wrench, p0, quat0, zero_twist, b0, np.zeros(2), dt)
+        if tare is None and t >= tare_until:
+            # The tare is complete; the hand takes the tool where it is now.
+            tare = tare_sum / max(tare_count, 1)
+            grab_p, grab_q = np.asarray(position).copy(), np.asarray(orientation).copy()
+        elif tare is None and t >= tare_from:
+            tare_sum += np.asarray(m.estimated_wrench)
+            tare_count += 1
+        wrench = np.zeros(6)
+        if tare is not None:
+            offset, rate = anchor_offset(pushes, t)
+            anchor_q = common.quat_mul(common.quat_from_axis_angle([1, 0, 0], 0.0) if not offset[3:].any()
+                                       else common.quat_from_axis_angle(offset[3:], np.linalg.norm(offset[3:])),
+                                       grab_q)
+            wrench[:3] = grip["k"] * (grab_p + offset[:3] - position) + grip["d"] * (rate[:3] - twist[:3])
+            wrench[3:] = (grip["kr"] * common.rotation_vector(common.quat_mul(anchor_q, common.conjugate(orientation)))
+                          + grip["dr"] * (rate[3:] - twist[3:]))
+        sim.apply_tool_wrench(wrench)
+        # Until the tare is known the robot holds still on zero wrench, as before any contact.
+        estimate = np.asarray(m.estimated_wrench) - tare if tare is not None else np.zeros(6)
+        status = controller.step(m.q, estimate, p0, quat0, zero_twist, b0, np.zeros(2), dt)
         if status != vamm.Status.OK:
             raise RuntimeError(f"estimation: controller {status} at t = {t:.3f} s")
         log["t"][k] = m.time
         log["sensor"][k], log["true"][k] = m.sensor_wrench, m.true_wrench
-        log["estimated"][k], log["estimated_raw"][k] = m.estimated_wrench, m.estimated_raw
+        log["estimated"][k], log["estimated_untared"][k] = estimate, m.estimated_wrench
+        log["estimated_raw"][k] = m.estimated_raw
         log["tau_error"][k] = np.asarray(m.tau_sensor) - np.asarray(m.tau_true)
         log["jacobian"][k] = np.ravel(m.jacobian)
         sim.command(controller.command)
         sim.step()
-    return {"trial": spec["trial"], "metrics": metrics(log), "log": log}
+    return {"trial": spec["trial"], "metrics": metrics(log, ec["tare_window_s"]), "log": log}
 
 
 def errors(estimate, reference, prefix=""):
@@ -97,15 +112,23 @@ def errors(estimate, reference, prefix=""):
             f"{prefix}torque_rms_error_nm": np.sqrt((e[:, 3:] ** 2).mean(axis=0)).tolist()}
 
 
-def metrics(log):
-    skip = int(np.searchsorted(log["t"][:, 0], 0.5))  # the filter's start-up from rest
-    sl = slice(skip, None)
+def metrics(log, tare_window):
+    """Errors from the tare's end on (the hand takes the tool there). The raw (unfiltered) estimate and
+    the injected sensor error are tared over the same window as the estimate, for a like comparison."""
+    t = log["t"][:, 0]
+    window = slice(*np.searchsorted(t, tare_window))
+    sl = slice(window.stop, None)
+
+    def tared(signal):
+        return signal[sl] - signal[window].mean(axis=0)
+
     result = errors(log["estimated"][sl], log["sensor"][sl])
     result.update(errors(log["estimated"][sl], log["true"][sl], "vs_true_"))
-    result.update(errors(log["estimated_raw"][sl], log["sensor"][sl], "raw_"))
-    jacobians = log["jacobian"][sl].reshape(-1, 6, 7)
-    injected = np.einsum("nij,nj->ni", np.linalg.pinv(np.transpose(jacobians, (0, 2, 1))), log["tau_error"][sl])
-    result.update(errors(injected, np.zeros_like(injected), "injected_"))
+    result.update(errors(log["estimated_untared"][sl], log["sensor"][sl], "untared_"))
+    result.update(errors(tared(log["estimated_raw"]), log["sensor"][sl], "raw_"))
+    jacobians = log["jacobian"].reshape(-1, 6, 7)
+    injected = np.einsum("nij,nj->ni", np.linalg.pinv(np.transpose(jacobians, (0, 2, 1))), log["tau_error"])
+    result.update(errors(tared(injected), np.zeros_like(injected[sl]), "injected_"))
     result["sensor_force_peak_n"] = np.abs(log["sensor"][sl, :3]).max(axis=0).tolist()
     result["sensor_torque_peak_nm"] = np.abs(log["sensor"][sl, 3:]).max(axis=0).tolist()
     return result
@@ -165,8 +188,8 @@ def figures(log, out):
 
 def table(summary):
     lines = ["| component | max error (ours) | max error (paper) | RMS error (ours) | RMS error (paper) | "
-             "injected sensor error, max / RMS | raw estimate, max / RMS |",
-             "|---|---|---|---|---|---|---|"]
+             "injected sensor error, max / RMS | raw estimate, max / RMS | untared estimate, max / RMS |",
+             "|---|---|---|---|---|---|---|---|"]
     for kind, unit, digits in (("force", "N", 2), ("torque", "Nm", 3)):
         for i, axis in enumerate("xyz"):
             mx, rms = f"{kind}_max_error_{unit.lower()}", f"{kind}_rms_error_{unit.lower()}"
@@ -175,8 +198,9 @@ def table(summary):
                 f"{summary[mx][i]:.{digits}f} {unit} | {PAPER[mx][i]:.{digits}f} {unit} | "
                 f"{summary[rms][i]:.{digits}f} {unit} | {PAPER[rms][i]:.{digits}f} {unit} | "
                 f"{summary['injected_' + mx][i]:.{digits}f} / {summary['injected_' + rms][i]:.{digits}f} | "
-                f"{summary['raw_' + mx][i]:.{digits}f} / {summary['raw_' + rms][i]:.{digits}f} |")
+                f"{summary['raw_' + mx][i]:.{digits}f} / {summary['raw_' + rms][i]:.{digits}f} | "
+                f"{summary['untared_' + mx][i]:.{digits}f} / {summary['untared_' + rms][i]:.{digits}f} |")
     noise = ", ".join(f"{x:g}" for x in summary["injected_joint_torque_noise_std_nm"])
     bias = ", ".join(f"{x:g}" for x in summary["injected_joint_torque_bias_max_nm"])
     return (f"Table 3 ({summary['trials']} trials; injected joint-torque noise std [{noise}] N m, bias up to "
-            f"[{bias}] N m, one-cycle delay)\n\n" + "\n".join(lines))
+            f"[{bias}] N m, one-cycle delay; estimate tared at rest before contact)\n\n" + "\n".join(lines))
