@@ -44,6 +44,15 @@ Wmm make_wmm() {
              vamm::mount_from_xyz_yaw<double>(0.1, 0.0, 0.3, 0.0), 20.0);
 }
 
+// The EE pose at the paper's q0 with the base at the origin: the references the cycles move from.
+vamm::Posed ee_pose_at_q0() {
+  Wmm at_q0 = make_wmm();
+  Coordinates q0;
+  q0 << 0, 0, 0, vamm::gen3_q0<double>();
+  REQUIRE(at_q0.update(q0) == vamm::Status::Ok);
+  return {at_q0.ee_pose().translation(), Eigen::Quaterniond(at_q0.ee_pose().linear())};
+}
+
 struct CycleInputs {
   Coordinates q;
   vamm::Wrenchd wrench;
@@ -132,11 +141,7 @@ TEMPLATE_TEST_CASE("the controller refuses every non-finite input and bad dt and
   using Controller = vamm::Controller<Wmm, TestType>;
   const Wmm wmm = make_wmm();
   Controller clean(wmm, typename Controller::Config{});
-  Wmm at_q0 = wmm;
-  Coordinates q0;
-  q0 << 0, 0, 0, vamm::gen3_q0<double>();
-  REQUIRE(at_q0.update(q0) == vamm::Status::Ok);
-  const vamm::Posed start{at_q0.ee_pose().translation(), Eigen::Quaterniond(at_q0.ee_pose().linear())};
+  const vamm::Posed start = ee_pose_at_q0();
   clean.reset(start);
   Controller injected = clean;
   for (int k = 0; k < 3 * kCycleSpoilings; ++k) {
@@ -164,11 +169,7 @@ TEMPLATE_TEST_CASE("the controller refuses every non-finite input and bad dt and
 // before anything changes, and the next good cycle continues as if the bad one never came.
 TEST_CASE("the controller refuses a finite input whose products overflow, commands zero, changes nothing") {
   using Controller = vamm::Controller<Wmm, vamm::VariableGains<double>>;
-  Wmm at_q0 = make_wmm();
-  Coordinates q0;
-  q0 << 0, 0, 0, vamm::gen3_q0<double>();
-  REQUIRE(at_q0.update(q0) == vamm::Status::Ok);
-  const vamm::Posed start{at_q0.ee_pose().translation(), Eigen::Quaterniond(at_q0.ee_pose().linear())};
+  const vamm::Posed start = ee_pose_at_q0();
   Controller clean(make_wmm(), Controller::Config{});
   clean.reset(start);
   Controller injected = clean;
@@ -197,11 +198,7 @@ TEST_CASE("the controller refuses a finite input whose products overflow, comman
 
 TEST_CASE("large but representable inputs still run: the refusal is about overflow, not size") {
   using Controller = vamm::Controller<Wmm, vamm::VariableGains<double>>;
-  Wmm at_q0 = make_wmm();
-  Coordinates q0;
-  q0 << 0, 0, 0, vamm::gen3_q0<double>();
-  REQUIRE(at_q0.update(q0) == vamm::Status::Ok);
-  const vamm::Posed start{at_q0.ee_pose().translation(), Eigen::Quaterniond(at_q0.ee_pose().linear())};
+  const vamm::Posed start = ee_pose_at_q0();
   Controller controller(make_wmm(), Controller::Config{});
   controller.reset(start);
   CycleInputs in = good_cycle(1, start);
