@@ -156,12 +156,13 @@ class Admittance {
         (Scalar(2) / dt) * r.mass + r.damping + half_dt * r.stiffness;
     const Vector3<Scalar> known = drive.template tail<3>() + (Scalar(2) / dt) * r.mass.cwiseProduct(w0);
     Vector3<Scalar> w_mean = Vector3<Scalar>::Zero();
+    Quaternion<Scalar> midpoint = dq0;  // exp(0) (x) dQ0, exactly: the first pass
     for (int pass = 0; pass < kRotationalCorrections; ++pass) {
-      const Quaternion<Scalar> midpoint = quat_mul(quat_exp((half_dt * w_mean).eval()), dq0);
       const Vector3<Scalar> spring =
           Scalar(2) * quat_E(midpoint).transpose() * r.stiffness.cwiseProduct(midpoint.vec());  // eq. 11
       w_mean =
           (known - spring + half_dt * r.stiffness.cwiseProduct(w_mean)).cwiseQuotient(rotational_denominator);
+      if (pass + 1 < kRotationalCorrections) midpoint = quat_mul(quat_exp((half_dt * w_mean).eval()), dq0);
     }
     mean.template tail<3>() = w_mean;
 

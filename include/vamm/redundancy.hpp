@@ -54,7 +54,7 @@ struct AdaptiveDamping {
 // What the resolution did on one level.
 template <typename Scalar_>
 struct LevelReport {
-  Scalar_ sigma_min = Scalar_(0);  // lower bound (within 1.5 %) of the smallest singular value of J_k N_{k-1}
+  Scalar_ sigma_min = Scalar_(0);  // lower bound (within 1.7 %) of the smallest singular value of J_k N_{k-1}
   Scalar_ damping = Scalar_(0);    // lambda applied (eq. 5); exactly 0 away from a singularity
   Scalar_ scale = Scalar_(1);      // factor applied to this level's contribution by the velocity limits
 };
@@ -265,8 +265,8 @@ class TaskStack {
   }
 
   Velocity velocity_;
-  Projector explicit_projector_;         // E: the levels folded so far (identity while none is)
-  mutable Projector null_projector_;     // E - sum_j P_j A_j, formed on demand
+  Projector explicit_projector_;      // E: the levels folded so far (identity while none is)
+  mutable Projector null_projector_;  // E - sum_j P_j A_j, formed on demand
   mutable bool projector_current_ = false;
   bool explicit_identity_ = true;
   int factors_ = 0;

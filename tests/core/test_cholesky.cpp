@@ -70,3 +70,30 @@ TEMPLATE_TEST_CASE_SIG("the inverse matches Eigen's LLT solve of the identity an
     CHECK(inverse == inverse.transpose());
   }
 }
+
+TEST_CASE("dynamic sizes, unbounded and bounded, factor and invert like Eigen's LLT") {
+  // The fixed-size kernels run with compile-time indices; dynamic sizes run the same bodies in loops.
+  const Eigen::Matrix<double, 5, 5> a = random_spd<5>(11);
+  const Eigen::LLT<Eigen::MatrixXd> reference(a);
+  const Eigen::MatrixXd reference_inverse = reference.solve(Eigen::MatrixXd::Identity(5, 5));
+
+  const vamm::detail::Cholesky<Eigen::MatrixXd> unbounded{Eigen::MatrixXd(a)};
+  using Bounded = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+  const vamm::detail::Cholesky<Bounded> bounded{Bounded(a)};
+  REQUIRE(unbounded.ok());
+  REQUIRE(bounded.ok());
+  const Eigen::MatrixXd l = reference.matrixL();
+  CHECK((Eigen::MatrixXd(unbounded.lower().triangularView<Eigen::Lower>()) - l).norm() <= 1e-12 * l.norm());
+  CHECK((Eigen::MatrixXd(bounded.lower().triangularView<Eigen::Lower>()) - l).norm() <= 1e-12 * l.norm());
+
+  Eigen::MatrixXd inverse(5, 5);
+  unbounded.inverse(inverse);
+  CHECK((inverse - reference_inverse).norm() <= 1e-10 * reference_inverse.norm());
+  Bounded bounded_inverse(5, 5);
+  bounded.inverse(bounded_inverse);
+  CHECK((Eigen::MatrixXd(bounded_inverse) - reference_inverse).norm() <= 1e-10 * reference_inverse.norm());
+
+  Eigen::MatrixXd indefinite = Eigen::MatrixXd::Identity(4, 4);
+  indefinite(3, 3) = -1.0;
+  CHECK_FALSE(vamm::detail::Cholesky<Eigen::MatrixXd>(indefinite).ok());
+}

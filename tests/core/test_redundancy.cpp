@@ -96,11 +96,24 @@ TEST_CASE("the smallest-eigenvalue bound from the inverse is a tight lower bound
     const double bound =
         vamm::detail::smallest_eigenvalue_from_inverse(Eigen::Matrix<double, 6, 6>(s.inverse()));
     CHECK(bound <= exact * (1.0 + 1e-10));
-    CHECK(bound >= std::pow(6.0, -1.0 / 64.0) * exact * (1.0 - 1e-10));
+    // dls.hpp: within ((1 + sqrt(r)) / 2)^(-1/16) of lambda_min.
+    CHECK(bound >= std::pow((1.0 + std::sqrt(6.0)) / 2.0, -1.0 / 16.0) * exact * (1.0 - 1e-10));
   }
-  // Equal eigenvalues are the worst case of the bound: exactly r^(-1/64).
-  const Eigen::Matrix2d identity = Eigen::Matrix2d::Identity();
-  CHECK(vamm::detail::smallest_eigenvalue_from_inverse(identity) == Approx(std::pow(2.0, -1.0 / 64.0)));
+  // Two or fewer rows, and equal eigenvalues for any size: exact.
+  const Eigen::Matrix2d s2 = (Eigen::Matrix2d() << 2.0, 0.7, 0.7, 0.5).finished();
+  const double exact2 = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(s2).eigenvalues()(0);
+  CHECK(vamm::detail::smallest_eigenvalue_from_inverse(Eigen::Matrix2d(s2.inverse())) ==
+        Approx(exact2).epsilon(1e-12));
+  CHECK(vamm::detail::smallest_eigenvalue_from_inverse(Eigen::Matrix<double, 1, 1>(0.25)) == Approx(4.0));
+  const Eigen::MatrixXd identity = 3.0 * Eigen::MatrixXd::Identity(5, 5);  // dynamic size, too
+  CHECK(vamm::detail::smallest_eigenvalue_from_inverse(identity) == Approx(1.0 / 3.0).epsilon(1e-12));
+  // The worst case for r = 6: four equal largest eigenvalues of W, two negligible ones. On P_4 = W^16
+  // normalised, eigenvalues (1/4, 1/4, 1/4, 1/4, 0, 0), the bound is (4 + sqrt(40)) / 6 times 1/4.
+  Eigen::Matrix<double, 6, 1> w;
+  w << 1.0, 1.0, 1.0, 1.0, 1e-6, 1e-6;
+  const double worst = std::pow((4.0 + std::sqrt(40.0)) / 6.0, -1.0 / 16.0);
+  CHECK(vamm::detail::smallest_eigenvalue_from_inverse(Eigen::Matrix<double, 6, 6>(w.asDiagonal())) ==
+        Approx(worst).epsilon(1e-9));
 }
 
 TEST_CASE("the EE-level null-space projector is exact away from singularities: J N = 0") {
@@ -190,7 +203,7 @@ TEST_CASE("adaptive EE damping: exactly zero away from the singularity, DLS-boun
     const auto [result, sigmas] = solve_at(sigma);
     CHECK(result.ee.damping == 0.0);
     CHECK(result.ee.sigma_min <= sigma * (1 + 1e-9));
-    CHECK(result.ee.sigma_min >= 0.985 * sigma);
+    CHECK(result.ee.sigma_min >= 0.983 * sigma);
   }
   for (double sigma : {0.0, 1e-6, 0.005, 0.015, 0.019}) {
     const auto [result, sigmas] = solve_at(sigma);

@@ -7,7 +7,7 @@
 //       |v_k| <= |r_k| max_i sigma_i / (sigma_i^2 + lambda_k^2)  (<= |r_k| / (2 lambda_k) once damped),
 //     sigma_i the singular values of that level's projected Jacobian, r_k its residual task velocity;
 //   - the damping switches on where the true sigma_min crosses the threshold (the library's estimate is a
-//     lower bound within 1.5 %), and the command is continuous there: across the switch point s* found by
+//     lower bound within 1.7 %), and the command is continuous there: across the switch point s* found by
 //     bisection, |v(s* + eps) - v(s* - eps)| <= 2 eps L, L the command's largest slope along the path on
 //     either side of s*, so the jump vanishes with eps. A hard switch (lambda stepping from 0 to its
 //     maximum) fails that bound, which the test also shows.
@@ -159,7 +159,7 @@ void check_bounds(const Solved& solved, const Resolution::Config& config) {
     const double residual = (base_task() - solved.jb * ref.ee).norm();
     CHECK(ref.base.norm() <= residual / (2.0 * solved.base.damping) * (1.0 + 1e-9));
   }
-  // The reported sigma_min is a lower bound of the true one within 1.5 % (dls.hpp), and lambda obeys
+  // The reported sigma_min is a lower bound of the true one within 1.7 % (dls.hpp), and lambda obeys
   // lambda^2 = (1 - (sigma / threshold)^2) lambda_max^2 below the threshold, zero above.
   const struct {
     const vamm::LevelReport<double>& report;
@@ -169,7 +169,7 @@ void check_bounds(const Solved& solved, const Resolution::Config& config) {
                 {solved.base, ref.base_sigma_min, config.base_damping}};
   for (const auto& level : levels) {
     CHECK(level.report.sigma_min <= level.sigma * (1.0 + 1e-9) + 1e-12);
-    CHECK(level.report.sigma_min >= 0.985 * level.sigma - 1e-9);
+    CHECK(level.report.sigma_min >= 0.983 * level.sigma - 1e-9);
     const double s = level.report.sigma_min / level.law.threshold;
     const double expected = s < 1.0 ? level.law.max_damping * std::sqrt(1.0 - s * s) : 0.0;
     CHECK(level.report.damping == Approx(expected).margin(1e-12));
@@ -244,13 +244,14 @@ TEST_CASE("the command is continuous where the damping switches on (bisection of
         (damping_of(solve(mid), ee_level) > 0.0 ? hi : lo) = mid;
       }
       const double s_star = 0.5 * (lo + hi);
-      // The switch sits where the true sigma_min is at the threshold (the estimate errs early, by 1.5 %).
+      // The switch sits where the true sigma_min is at the threshold (the estimate errs early, by 1.7 %
+      // at most).
       const Solved at_switch = solve(s_star);
       const Levels ref = svd_levels(at_switch.j, at_switch.jb, ee_task(), base_task(), 0.0, 0.0);
       const double threshold = (ee_level ? config.ee_damping : config.base_damping).threshold;
       const double sigma = ee_level ? ref.ee_sigma_min : ref.base_sigma_min;
       CHECK(sigma >= threshold * (1.0 - 1e-6));
-      CHECK(sigma <= threshold / 0.985);
+      CHECK(sigma <= threshold / 0.983);
 
       // L: the largest slope of v(s) on either side of the switch, away from it.
       const double h = 1e-5;

@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "vamm/detail/static_for.hpp"
+
 namespace vamm::detail {
 
 template <typename Matrix_>
@@ -24,24 +26,9 @@ class Cholesky {
   // positive definite or not finite.
   template <typename Derived>
   bool compute(const Eigen::MatrixBase<Derived>& a) noexcept {
-    const Eigen::Index n = a.rows();
     lower_ = a;
-    ok_ = false;
-    for (Eigen::Index j = 0; j < n; ++j) {
-      Scalar pivot = lower_(j, j);
-      for (Eigen::Index k = 0; k < j; ++k) pivot -= lower_(j, k) * lower_(j, k);
-      if (!(pivot > Scalar(0)) || !std::isfinite(pivot)) return false;
-      const Scalar diagonal = std::sqrt(pivot);
-      const Scalar reciprocal = Scalar(1) / diagonal;  // one division per column, not per entry
-      lower_(j, j) = diagonal;
-      for (Eigen::Index i = j + 1; i < n; ++i) {
-        Scalar sum = lower_(i, j);
-        for (Eigen::Index k = 0; k < j; ++k) sum -= lower_(i, k) * lower_(j, k);
-        lower_(i, j) = sum * reciprocal;
-      }
-    }
-    ok_ = true;
-    return true;
+    ok_ = all_of_range(first(), size(), [&](auto j) { return factor_column(j); });
+    return ok_;
   }
 
   bool ok() const noexcept { return ok_; }
@@ -68,24 +55,27 @@ class Cholesky {
   // against n^3 and n^2 divisions for solve_in_place on the identity; exactly symmetric.
   template <typename Derived>
   void inverse(Eigen::MatrixBase<Derived>& out) const noexcept {
-    const Eigen::Index n = lower_.rows();
-    Matrix inverse_lower = lower_;  // L^-1 in its lower triangle, by forward substitution per column
-    for (Eigen::Index j = 0; j < n; ++j) inverse_lower(j, j) = Scalar(1) / lower_(j, j);
-    for (Eigen::Index j = 0; j < n; ++j) {
-      for (Eigen::Index i = j + 1; i < n; ++i) {
+    Matrix inverse_lower;  // L^-1, in its lower triangle only
+    if constexpr (!kFixedSize) inverse_lower.resize(lower_.rows(), lower_.cols());
+    for_range(first(), size(),
+              [&](auto j) { inverse_lower.coeffRef(j, j) = Scalar(1) / lower_.coeff(j, j); });
+    // Column j of L^-1 below its diagonal, by forward substitution.
+    for_range(first(), size(), [&](auto j) {
+      for_range(successor(j), size(), [&](auto i) {
         Scalar sum = Scalar(0);
-        for (Eigen::Index k = j; k < i; ++k) sum -= lower_(i, k) * inverse_lower(k, j);
-        inverse_lower(i, j) = sum * inverse_lower(i, i);
-      }
-    }
-    for (Eigen::Index j = 0; j < n; ++j) {
-      for (Eigen::Index i = 0; i <= j; ++i) {
+        for_range(j, i, [&](auto k) { sum -= lower_.coeff(i, k) * inverse_lower.coeff(k, j); });
+        inverse_lower.coeffRef(i, j) = sum * inverse_lower.coeff(i, i);
+      });
+    });
+    // (L^-T L^-1)(i, j) for i <= j: L^-1 is lower triangular, so only its rows k >= j contribute.
+    for_range(first(), size(), [&](auto j) {
+      for_range(first(), successor(j), [&](auto i) {
         Scalar sum = Scalar(0);
-        for (Eigen::Index k = j; k < n; ++k) sum += inverse_lower(k, i) * inverse_lower(k, j);
-        out(i, j) = sum;
-        out(j, i) = sum;
-      }
-    }
+        for_range(j, size(), [&](auto k) { sum += inverse_lower.coeff(k, i) * inverse_lower.coeff(k, j); });
+        out.coeffRef(i, j) = sum;
+        out.coeffRef(j, i) = sum;
+      });
+    });
   }
 
   template <typename Derived>
@@ -99,6 +89,44 @@ class Cholesky {
   const Matrix& lower() const noexcept { return lower_; }
 
  private:
+  // Index ranges (static_for.hpp): for fixed sizes every index is a compile-time constant and the
+  // kernels below are straight-line code, about a third of the loops' instructions for the 6 x 6 of the
+  // EE task. Coefficients are read with coeff() and written with coeffRef(): operator() given an
+  // std::integral_constant would pick Eigen's indexed-view overload instead of the scalar one.
+  static constexpr int kSize = Matrix::RowsAtCompileTime;
+  static constexpr bool kFixedSize = kSize != Eigen::Dynamic;
+
+  auto first() const noexcept {
+    if constexpr (kFixedSize)
+      return Fixed<0>{};
+    else
+      return Eigen::Index(0);
+  }
+  auto size() const noexcept {
+    if constexpr (kFixedSize)
+      return Fixed<kSize>{};
+    else
+      return lower_.rows();
+  }
+
+  // Column j of L (column j of lower_ holds A's, the columns before it L's). False when the pivot is
+  // not positive and finite: A is not numerically positive definite.
+  template <typename Index>
+  bool factor_column(Index j) noexcept {
+    Scalar pivot = lower_.coeff(j, j);
+    for_range(first(), j, [&](auto k) { pivot -= lower_.coeff(j, k) * lower_.coeff(j, k); });
+    if (!(pivot > Scalar(0)) || !std::isfinite(pivot)) return false;
+    const Scalar diagonal = std::sqrt(pivot);
+    const Scalar reciprocal = Scalar(1) / diagonal;  // one division per column, not per entry
+    lower_.coeffRef(j, j) = diagonal;
+    for_range(successor(j), size(), [&](auto i) {
+      Scalar sum = lower_.coeff(i, j);
+      for_range(first(), j, [&](auto k) { sum -= lower_.coeff(i, k) * lower_.coeff(j, k); });
+      lower_.coeffRef(i, j) = sum * reciprocal;
+    });
+    return true;
+  }
+
   Matrix lower_;
   bool ok_ = false;
 };

@@ -4,6 +4,7 @@
 // singular value of A obtained from the inverse Gram matrix that the undamped pseudo-inverse needs
 // anyway (no SVD, no eigensolver: those reference the heap even for fixed sizes).
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -17,9 +18,8 @@ using PlainMatrix =
     Eigen::Matrix<Scalar, Rows, Cols, (Rows == 1 && Cols != 1) ? Eigen::RowMajor : Eigen::ColMajor, MaxRows,
                   MaxCols>;
 
-// Squarings in smallest_eigenvalue_from_inverse: 2^6 = 64th powers, so the bound is within a factor
-// r^(-1/64) of lambda_min (r^(-1/128) on a singular value: 0.986 for r = 6, 0.995 for r = 2).
-constexpr int kInverseSquarings = 6;
+// Squarings in smallest_eigenvalue_from_inverse: the bound is taken on W^16 (see there).
+constexpr int kInverseSquarings = 4;
 
 // P <- P^2 * scale for symmetric P: (P^2)(0..j, j) = P(0..j, :) P(:, j) on the upper triangle only,
 // then mirrored, so the result is exactly symmetric and costs about half a full product. For fixed
@@ -50,12 +50,26 @@ void symmetric_square_scaled(Square& power, typename Square::Scalar scale) noexc
   }
 }
 
-// Lower bound of lambda_min(S) for symmetric positive definite S, from W = S^-1:
-//   r^(-1/k) lambda_min <= tr(W^k)^(-1/k) <= lambda_min,
-// because tr(W^k) = sum_i lambda_i^-k lies between lambda_min^-k and r lambda_min^-k. W^k is formed by
-// repeated squaring of a trace-normalised copy (entries stay in [0, 1], no overflow), and the bound is a
-// smooth function of S: no start vector that could be orthogonal to the wanted eigenvector, and no
-// jump when eigenvalues cross. It errs on the side of damping early, never late.
+// Upper bound of lambda_max(P) for symmetric P with tr(P) = 1 and eigenvalues >= 0, from r = rows and
+// f = |P|_F^2 = tr(P^2) (Wolkowicz and Styan, 1980): lambda_max <= m + s sqrt(r - 1), with m = 1/r the
+// mean eigenvalue and s^2 = f/r - m^2 their variance. Exact for r <= 2 and whenever all eigenvalues but
+// the largest are equal; never above lambda_max (1 + sqrt(r)) / 2, because f <= lambda_max tr(P).
+template <typename Scalar>
+Scalar largest_eigenvalue_bound(Scalar frobenius2, Eigen::Index rows) noexcept {
+  const Scalar r = Scalar(rows);
+  const Scalar mean = Scalar(1) / r;
+  const Scalar variance = frobenius2 * mean - mean * mean;
+  return mean + std::sqrt(std::max(variance, Scalar(0)) * (r - Scalar(1)));
+}
+
+// Lower bound of lambda_min(S) for symmetric positive definite S, from W = S^-1: 1 / lambda_max(W),
+// with lambda_max(W) bounded through W^16. W^16 is formed by repeated squaring of a trace-normalised
+// copy (entries stay in [0, 1], no overflow), and largest_eigenvalue_bound is applied to it: its
+// factor (1 + sqrt(r)) / 2 shrinks to its 16th root, so the bound lies within ((1 + sqrt(r)) / 2)^(-1/16)
+// of lambda_min (the 32nd root on a singular value: 0.983 for r = 6), and is exact for r <= 2, where no
+// squaring is needed. It is a smooth function of S: no start vector that could be orthogonal to the
+// wanted eigenvector, and no jump when eigenvalues cross. It errs on the side of damping early, never
+// late.
 template <typename Derived>
 typename Derived::Scalar smallest_eigenvalue_from_inverse(
     const Eigen::MatrixBase<Derived>& inverse) noexcept {
@@ -64,19 +78,21 @@ typename Derived::Scalar smallest_eigenvalue_from_inverse(
                              Derived::MaxRowsAtCompileTime, Derived::MaxColsAtCompileTime>;
   const Scalar trace = inverse.trace();
   if (!(trace > Scalar(0)) || !std::isfinite(trace)) return Scalar(0);
+  const Eigen::Index rows = inverse.rows();
   Square power = inverse * (Scalar(1) / trace);
-  // For symmetric P with tr(P) = 1: tr(P^2) = |P|_F^2 =: f, and tr(W^(2k))^(1/2k) = tr(W^k)^(1/k)
-  // f^(1/2k). So tr(W^64)^(1/64) = tr(W) f_0^(1/2) f_1^(1/4) ... f_5^(1/64), with f_m that of the m-th
-  // normalised square; that product is sqrt(f_0 sqrt(f_1 sqrt(... sqrt(f_5)))), six square roots
-  // instead of six pow() calls. Each f_m lies in [1/r, 1], so nothing under- or overflows.
+  // With P_0 = W / tr(W), f_m = tr(P_m^2) = |P_m|_F^2 and P_{m+1} = P_m^2 / f_m (trace 1 again):
+  // lambda_max(P_m)^2 = f_m lambda_max(P_{m+1}). Unrolled from the bound b on the last P_M,
+  // lambda_max(W) <= tr(W) sqrt(f_0 sqrt(f_1 ... sqrt(f_{M-1} b))): M square roots, no pow(). Each
+  // f_m lies in [1/r, 1], so nothing under- or overflows.
+  const int squarings = rows <= 2 ? 0 : kInverseSquarings;
   Scalar frobenius2[kInverseSquarings];
-  for (int m = 0; m < kInverseSquarings; ++m) {
+  for (int m = 0; m < squarings; ++m) {
     frobenius2[m] = power.squaredNorm();
-    if (m + 1 < kInverseSquarings) symmetric_square_scaled(power, Scalar(1) / frobenius2[m]);
+    symmetric_square_scaled(power, Scalar(1) / frobenius2[m]);
   }
-  Scalar nested = frobenius2[kInverseSquarings - 1];
-  for (int m = kInverseSquarings - 2; m >= 0; --m) nested = frobenius2[m] * std::sqrt(nested);
-  return Scalar(1) / (trace * std::sqrt(nested));
+  Scalar largest = largest_eigenvalue_bound(power.squaredNorm(), rows);  // of P_M
+  for (int m = squarings - 1; m >= 0; --m) largest = std::sqrt(frobenius2[m] * largest);
+  return Scalar(1) / (trace * largest);
 }
 
 // Adaptive damping of eq. 5 (the classic law of Maciejewski and Klein / Chiaverini): zero while the
