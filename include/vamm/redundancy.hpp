@@ -149,10 +149,10 @@ class TaskStack {
     project_columns(pinv, projected_pinv);
     const Velocity contribution = projected_pinv.lazyProduct(residual);
     // Finite but huge inputs (|J| ~ 1e300) overflow the Gram matrix into Inf and then NaN: refuse them
-    // before any state changes, so that no garbage command ever leaves the stack.
-    if (!detail::all_finite(contribution) || !detail::all_finite(projected_pinv) ||
-        !detail::all_finite(projected))
-      return Status::NumericalFailure;
+    // before any state changes, so that no garbage command ever leaves the stack. One test covers the
+    // factors as well: a non-finite A_k has a non-finite diagonal in A_k A_k^T, which no factorization
+    // accepts, and a non-finite entry of P_k makes its row of P_k r non-finite (Inf times 0 is NaN).
+    if (!detail::all_finite(contribution)) return Status::NumericalFailure;
     contributions_.col(levels_) = contribution;
     velocity_ += contribution;
     add_factor(projected_pinv, projected);

@@ -116,6 +116,36 @@ TEST_CASE("the smallest-eigenvalue bound from the inverse is a tight lower bound
         Approx(worst).epsilon(1e-9));
 }
 
+TEST_CASE("the bound stops early only where all squarings would also show no damping") {
+  // Wherever the full bound is below the threshold (damping acts) the early-stopping bound must be that
+  // same smooth function, bit for bit; above it, both stay within the worst-case factor of lambda_min.
+  std::mt19937 rng(4);
+  const double worst = std::pow((1.0 + std::sqrt(6.0)) / 2.0, -1.0 / 16.0);
+  int stopped_early = 0, damped = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Matrix6x11 a = random_jacobian(rng);
+    Eigen::Matrix<double, 6, 6> s = a * a.transpose();
+    s += std::pow(10.0, -trial % 6) * Eigen::Matrix<double, 6, 6>::Identity();
+    const Eigen::Matrix<double, 6, 6> w = s.inverse();
+    const double exact = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s).eigenvalues()(0);
+    // Thresholds around lambda_min, where the early stop is closest to changing the damping.
+    const double threshold2 = exact * std::pow(10.0, 0.05 * ((trial % 9) - 4));
+    const double full = vamm::detail::smallest_eigenvalue_from_inverse(w);
+    const double early = vamm::detail::smallest_eigenvalue_from_inverse(w, threshold2);
+    CHECK(early <= exact * (1.0 + 1e-10));
+    CHECK(early >= worst * exact * (1.0 - 1e-10));
+    if (full < threshold2) {
+      CHECK(early == full);
+      ++damped;
+    } else {
+      CHECK(early >= threshold2);
+      stopped_early += early != full;
+    }
+  }
+  CHECK(damped > 50);          // both branches are exercised
+  CHECK(stopped_early > 50);
+}
+
 TEST_CASE("the EE-level null-space projector is exact away from singularities: J N = 0") {
   std::mt19937 rng(2);
   for (int trial = 0; trial < 20; ++trial) {

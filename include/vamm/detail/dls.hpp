@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "vamm/detail/cholesky.hpp"
@@ -62,36 +63,64 @@ Scalar largest_eigenvalue_bound(Scalar frobenius2, Eigen::Index rows) noexcept {
   return mean + std::sqrt(std::max(variance, Scalar(0)) * (r - Scalar(1)));
 }
 
+// x^(2^n) by n squarings (an infinite x stays infinite).
+template <typename Scalar>
+Scalar power_of_two_power(Scalar x, int n) noexcept {
+  for (int i = 0; i < n; ++i) x *= x;
+  return x;
+}
+
 // Lower bound of lambda_min(S) for symmetric positive definite S, from W = S^-1: 1 / lambda_max(W),
 // with lambda_max(W) bounded through W^16. W^16 is formed by repeated squaring of a trace-normalised
 // copy (entries stay in [0, 1], no overflow), and largest_eigenvalue_bound is applied to it: its
-// factor (1 + sqrt(r)) / 2 shrinks to its 16th root, so the bound lies within ((1 + sqrt(r)) / 2)^(-1/16)
-// of lambda_min (the 32nd root on a singular value: 0.983 for r = 6), and is exact for r <= 2, where no
-// squaring is needed. It is a smooth function of S: no start vector that could be orthogonal to the
-// wanted eigenvector, and no jump when eigenvalues cross. It errs on the side of damping early, never
-// late.
+// factor c = (1 + sqrt(r)) / 2 shrinks to its 16th root, so the bound lies within c^(-1/16) of
+// lambda_min (c^(-1/32) on a singular value: 0.983 for r = 6), and is exact for r <= 2, where no
+// squaring is needed. It errs on the side of damping early, never late.
+//
+// Early stop: on every P_m, f_m <= lambda_max(P_m) <= b_m (f_m = tr(P_m^2) <= lambda_max tr(P_m)), so
+// b_m alone is certified within (b_m / f_m)^(1/2^m) on lambda_max(W). The squarings stop at P_m when
+// that is already within c^(1/16) and the bound shows lambda_min >= no_damping_above with a margin
+// c^(1/16): all squarings would then also give at least no_damping_above. With no_damping_above the
+// damping threshold squared, the damping is zero either way, and the full bound, a smooth function of
+// S (no start vector that could be orthogonal to the wanted eigenvector, no jump when eigenvalues
+// cross), is computed wherever damping acts: the command stays continuous. Typical arm poses stop
+// after two or three squarings: their smallest singular value is well separated.
 template <typename Derived>
 typename Derived::Scalar smallest_eigenvalue_from_inverse(
-    const Eigen::MatrixBase<Derived>& inverse) noexcept {
+    const Eigen::MatrixBase<Derived>& inverse,
+    typename Derived::Scalar no_damping_above =
+        std::numeric_limits<typename Derived::Scalar>::infinity()) noexcept {
   using Scalar = typename Derived::Scalar;
   using Square = PlainMatrix<Scalar, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime,
                              Derived::MaxRowsAtCompileTime, Derived::MaxColsAtCompileTime>;
   const Scalar trace = inverse.trace();
   if (!(trace > Scalar(0)) || !std::isfinite(trace)) return Scalar(0);
   const Eigen::Index rows = inverse.rows();
+  const Scalar worst = (Scalar(1) + std::sqrt(Scalar(rows))) / Scalar(2);  // c
   Square power = inverse * (Scalar(1) / trace);
   // With P_0 = W / tr(W), f_m = tr(P_m^2) = |P_m|_F^2 and P_{m+1} = P_m^2 / f_m (trace 1 again):
-  // lambda_max(P_m)^2 = f_m lambda_max(P_{m+1}). Unrolled from the bound b on the last P_M,
-  // lambda_max(W) <= tr(W) sqrt(f_0 sqrt(f_1 ... sqrt(f_{M-1} b))): M square roots, no pow(). Each
-  // f_m lies in [1/r, 1], so nothing under- or overflows.
+  // lambda_max(P_m)^2 = f_m lambda_max(P_{m+1}). Unrolled from the bound b on the last P_m,
+  // lambda_max(W) <= tr(W) sqrt(f_0 sqrt(f_1 ... sqrt(f_{m-1} b))): m square roots, no pow(). Each
+  // f_m lies in [1/r, 1], so nothing under- or overflows. target is what lambda_max(P_m) must stay
+  // under for lambda_min >= no_damping_above; comparisons with c^(1/2^(M-m)) are made as
+  // 2^(M - m)-th powers, so that no root of c is needed.
   const int squarings = rows <= 2 ? 0 : kInverseSquarings;
   Scalar frobenius2[kInverseSquarings];
-  for (int m = 0; m < squarings; ++m) {
-    frobenius2[m] = power.squaredNorm();
-    symmetric_square_scaled(power, Scalar(1) / frobenius2[m]);
+  Scalar target = Scalar(1) / (no_damping_above * trace);
+  Scalar f = power.squaredNorm();
+  Scalar largest = largest_eigenvalue_bound(f, rows);
+  int m = 0;
+  for (; m < squarings; ++m) {
+    const int left = squarings - m;
+    if (power_of_two_power(largest / f, left) <= worst && power_of_two_power(target / largest, left) >= worst)
+      break;
+    frobenius2[m] = f;
+    symmetric_square_scaled(power, Scalar(1) / f);
+    target = target * target / f;
+    f = power.squaredNorm();
+    largest = largest_eigenvalue_bound(f, rows);
   }
-  Scalar largest = largest_eigenvalue_bound(power.squaredNorm(), rows);  // of P_M
-  for (int m = squarings - 1; m >= 0; --m) largest = std::sqrt(frobenius2[m] * largest);
+  for (int k = m - 1; k >= 0; --k) largest = std::sqrt(frobenius2[k] * largest);
   return Scalar(1) / (trace * largest);
 }
 
@@ -132,7 +161,8 @@ bool damped_pseudo_inverse(const Eigen::MatrixBase<DerivedA>& a, typename Derive
   Cholesky<Gram> llt(gram);
   const bool regular = llt.ok();
   if (regular) llt.inverse(inverse);
-  outcome.sigma_min = regular ? std::sqrt(smallest_eigenvalue_from_inverse(inverse)) : Scalar(0);
+  outcome.sigma_min =
+      regular ? std::sqrt(smallest_eigenvalue_from_inverse(inverse, threshold * threshold)) : Scalar(0);
 
   const Scalar damping2 = adaptive_damping_squared(outcome.sigma_min, threshold, max_damping);
   outcome.damping = std::sqrt(damping2);
