@@ -13,6 +13,7 @@
 // mu_k is then kept (eq. 4a) because the shortcut of eq. 6 no longer holds, and the secondary task may
 // act, slightly, along the damped EE directions, which is the price of bounded joint speeds there.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -259,9 +260,9 @@ class TaskStack {
     for (Eigen::Index i = 0; i < base.size(); ++i) {
       if (step(i) == Scalar(0)) continue;
       const Scalar room = std::copysign(limits(i), step(i)) - base(i);
-      scale = std::fmin(scale, room / step(i));
+      scale = std::min(scale, room / step(i));  // keeps scale if room / step is NaN, as fmin does
     }
-    return std::fmax(scale, Scalar(0));
+    return std::max(scale, Scalar(0));
   }
 
   Velocity velocity_;
