@@ -92,14 +92,20 @@ Vector4<S> quat_rate(const Quaternion<S>& q, const Eigen::MatrixBase<Derived>& o
 }
 
 // exp of a rotation vector: the unit quaternion of angle |v| about v / |v|. Uses the series near zero
-// so that small rotations keep full precision.
+// so that small rotations keep full precision, and there needs no sine or cosine: the rotation of one
+// 1 kHz admittance step is that small.
 template <typename Derived>
 Quaternion<typename Derived::Scalar> quat_exp(const Eigen::MatrixBase<Derived>& rotation_vector) noexcept {
   using S = typename Derived::Scalar;
   const S angle = rotation_vector.norm();
   const S half = S(0.5) * angle;
-  const S sinc_half = angle < S(1e-4) ? S(0.5) - half * half / S(12) : std::sin(half) / angle;
-  const Vector3<S> e = sinc_half * rotation_vector;
+  if (angle < S(1e-4)) {
+    // The first terms left out, h^4 / 480 of sin(h) / 2h and h^6 / 720 of cos(h), are below 1e-19.
+    const S half2 = half * half;
+    const Vector3<S> e = (S(0.5) - half2 / S(12)) * rotation_vector;
+    return Quaternion<S>(S(1) - half2 / S(2) + half2 * half2 / S(24), e(0), e(1), e(2));
+  }
+  const Vector3<S> e = (std::sin(half) / angle) * rotation_vector;
   return Quaternion<S>(std::cos(half), e(0), e(1), e(2));
 }
 

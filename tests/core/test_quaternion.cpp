@@ -104,6 +104,20 @@ TEST_CASE("the error takes the short way: a rotation of more than pi comes back 
   CHECK(e.z() == Approx(-std::sin(0.25 * kPi)));  // -pi/2 about z, the short way
 }
 
+TEST_CASE(
+    "exp of small rotation vectors, below and above the series' switch, is Eigen's angle-axis quaternion") {
+  std::mt19937 rng(16);
+  for (int k = 0; k < 200; ++k) {
+    // Angles from 1e-9 to 1e-3 rad, across the switch at 1e-4.
+    const double angle = std::pow(10.0, -9.0 + 6.0 * (k / 199.0));
+    const Vec3 axis = random_vector(rng, 1.0).normalized();
+    const Quat q = vamm::quat_exp((angle * axis).eval());
+    const Quat reference(Eigen::AngleAxisd(angle, axis));
+    CHECK(std::abs(q.w() - reference.w()) <= 2e-16);
+    CHECK((q.vec() - reference.vec()).norm() <= 2e-16 * angle);
+  }
+}
+
 TEST_CASE("e_O is half the rotation vector to first order") {
   std::mt19937 rng(6);
   for (int k = 0; k < 50; ++k) {
