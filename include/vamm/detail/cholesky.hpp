@@ -1,8 +1,9 @@
 #pragma once
-// A Cholesky factorization A = L L^T for small symmetric positive definite matrices, written as plain
-// loops. Eigen::LLT works on dynamic-size blocks internally, and their products instantiate the general
-// matrix kernel, which references the heap (malloc/free) even for a fixed 6 x 6 matrix; firmware links
-// must not see those symbols. Sizes here are task dimensions (2, 3, 6), where the loops are also fast.
+// A Cholesky factorization A = L L^T for small symmetric positive definite matrices, written as loops
+// over index ranges (straight-line code for fixed sizes). Eigen::LLT works on dynamic-size blocks
+// internally, and their products instantiate the general matrix kernel, which references the heap
+// (malloc/free) even for a fixed 6 x 6 matrix; firmware links must not see those symbols. Sizes here
+// are task dimensions (2, 3, 6), where scalar code is also fast.
 #include <Eigen/Core>
 #include <cmath>
 
