@@ -130,7 +130,8 @@ class MobileManipulator {
     fill_generalized_jacobian();
     ee_jacobian_.template leftCols<kBaseInputs>().noalias() =
         generalized_jacobian_.template leftCols<kBaseCoordinates>().lazyProduct(base_constraint_);
-    ee_jacobian_.rightCols(arm_.joints()) = generalized_jacobian_.rightCols(arm_.joints());
+    ee_jacobian_.template rightCols<kArmJoints>(arm_.joints()) =
+        generalized_jacobian_.template rightCols<kArmJoints>(arm_.joints());
     return Status::Ok;
   }
 
@@ -199,11 +200,12 @@ class MobileManipulator {
     base_columns(5, 2) = Scalar(1);
     // Read in place from the 4x4 matrix (a 3x3 copy trips GCC 12's -Warray-bounds on float packets).
     const auto rotation = arm_root_pose_.linear();
+    // Blocks of compile-time size for a fixed-size arm, so that the products are unrolled.
     const int m = arm_.joints();
-    generalized_jacobian_.block(0, kBaseCoordinates, 3, m).noalias() =
-        rotation.lazyProduct(arm_.jacobian().topRows(3));
-    generalized_jacobian_.block(3, kBaseCoordinates, 3, m).noalias() =
-        rotation.lazyProduct(arm_.jacobian().bottomRows(3));
+    generalized_jacobian_.template block<3, kArmJoints>(0, kBaseCoordinates, 3, m).noalias() =
+        rotation.lazyProduct(arm_.jacobian().template topRows<3>());
+    generalized_jacobian_.template block<3, kArmJoints>(3, kBaseCoordinates, 3, m).noalias() =
+        rotation.lazyProduct(arm_.jacobian().template bottomRows<3>());
   }
 
   Base_ base_;
