@@ -105,8 +105,13 @@ TEST_CASE("the smallest-eigenvalue bound from the inverse is a tight lower bound
   CHECK(vamm::detail::smallest_eigenvalue_from_inverse(Eigen::Matrix2d(s2.inverse())) ==
         Approx(exact2).epsilon(1e-12));
   CHECK(vamm::detail::smallest_eigenvalue_from_inverse(Eigen::Matrix<double, 1, 1>(0.25)) == Approx(4.0));
-  const Eigen::MatrixXd identity = 3.0 * Eigen::MatrixXd::Identity(5, 5);  // dynamic size, too
-  CHECK(vamm::detail::smallest_eigenvalue_from_inverse(identity) == Approx(1.0 / 3.0).epsilon(1e-12));
+  // Equal eigenvalues, dynamic size: the variance f/r - 1/r^2 cancels to rounding (whose size depends on
+  // FMA contraction, the default on aarch64), and its square root makes that about sqrt(epsilon); the
+  // bound only errs upwards on lambda_max there, towards damping early.
+  const Eigen::MatrixXd identity = 3.0 * Eigen::MatrixXd::Identity(5, 5);
+  const double equal = vamm::detail::smallest_eigenvalue_from_inverse(identity);
+  CHECK(equal <= 1.0 / 3.0 * (1.0 + 1e-15));
+  CHECK(equal == Approx(1.0 / 3.0).epsilon(1e-7));
   // The worst case for r = 6: four equal largest eigenvalues of W, two negligible ones. On P_4 = W^16
   // normalised, eigenvalues (1/4, 1/4, 1/4, 1/4, 0, 0), the bound is (4 + sqrt(40)) / 6 times 1/4.
   Eigen::Matrix<double, 6, 1> w;
@@ -142,7 +147,7 @@ TEST_CASE("the bound stops early only where all squarings would also show no dam
       stopped_early += early != full;
     }
   }
-  CHECK(damped > 50);          // both branches are exercised
+  CHECK(damped > 50);  // both branches are exercised
   CHECK(stopped_early > 50);
 }
 
