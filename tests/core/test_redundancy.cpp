@@ -99,7 +99,7 @@ TEST_CASE("the smallest-eigenvalue bound from the inverse is a tight lower bound
     // dls.hpp: within ((1 + sqrt(r)) / 2)^(-1/16) of lambda_min.
     CHECK(bound >= std::pow((1.0 + std::sqrt(6.0)) / 2.0, -1.0 / 16.0) * exact * (1.0 - 1e-10));
   }
-  // Two or fewer rows, and equal eigenvalues for any size: exact.
+  // Two or fewer rows: exact.
   const Eigen::Matrix2d s2 = (Eigen::Matrix2d() << 2.0, 0.7, 0.7, 0.5).finished();
   const double exact2 = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(s2).eigenvalues()(0);
   CHECK(vamm::detail::smallest_eigenvalue_from_inverse(Eigen::Matrix2d(s2.inverse())) ==

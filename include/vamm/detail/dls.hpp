@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <utility>
 
 #include "vamm/detail/cholesky.hpp"
+#include "vamm/detail/static_for.hpp"
 
 namespace vamm::detail {
 
@@ -32,17 +32,12 @@ void symmetric_square_column(const Square& p, Square& power, typename Square::Sc
   power.row(Column).template head<Column>() = power.col(Column).template head<Column>().transpose();
 }
 
-template <typename Square, int... Columns>
-void symmetric_square_columns(const Square& p, Square& power, typename Square::Scalar scale,
-                              std::integer_sequence<int, Columns...>) noexcept {
-  (symmetric_square_column<Columns>(p, power, scale), ...);
-}
-
 template <typename Square>
 void symmetric_square_scaled(Square& power, typename Square::Scalar scale) noexcept {
   const Square p = power;
   if constexpr (Square::RowsAtCompileTime != Eigen::Dynamic) {
-    symmetric_square_columns(p, power, scale, std::make_integer_sequence<int, Square::RowsAtCompileTime>{});
+    for_range(Fixed<0>{}, Fixed<Square::RowsAtCompileTime>{},
+              [&](auto j) { symmetric_square_column<decltype(j)::value>(p, power, scale); });
   } else {
     for (Eigen::Index j = 0; j < p.cols(); ++j) {
       power.col(j).head(j + 1).noalias() = scale * p.topRows(j + 1).lazyProduct(p.col(j));
