@@ -131,33 +131,32 @@ class TaskStack {
     static_assert(DerivedJ::ColsAtCompileTime == Inputs_ || DerivedJ::ColsAtCompileTime == Eigen::Dynamic ||
                       Inputs_ == Eigen::Dynamic,
                   "the Jacobian must have one column per input");
-    using Projected = detail::PlainMatrix<Scalar, kRows, Inputs_, kMaxRows, Inputs_>;
-    using Inverse = detail::PlainMatrix<Scalar, Inputs_, kRows, Inputs_, kMaxRows>;
-    using Residual = detail::PlainMatrix<Scalar, kRows, 1, kMaxRows, 1>;
-
     if (levels_ >= MaxLevels_) return Status::InvalidConfiguration;
     if (!detail::all_finite(jacobian) || !detail::all_finite(task_velocity)) return Status::NonFiniteInput;
 
-    Projected projected(jacobian.rows(), inputs());  // A_k = J_k N_{k-1}
-    project_rows(jacobian, projected);
-    Inverse pinv = Inverse::Zero(inputs(), jacobian.rows());
-    detail::DampingOutcome<Scalar> outcome;
-    if (!detail::damped_pseudo_inverse(projected, damping.threshold, damping.max_damping, pinv, outcome))
-      return Status::NumericalFailure;
-
-    const Residual residual = task_velocity - jacobian.lazyProduct(velocity_);
-    Inverse projected_pinv(inputs(), jacobian.rows());  // P_k = N_{k-1} A_k^+
-    project_columns(pinv, projected_pinv);
-    const Velocity contribution = projected_pinv.lazyProduct(residual);
-    // Finite but huge inputs (|J| ~ 1e300) overflow the Gram matrix into Inf and then NaN: refuse them
-    // before any state changes, so that no garbage command ever leaves the stack. One test covers the
-    // factors as well: a non-finite A_k has a non-finite diagonal in A_k A_k^T, which no factorization
-    // accepts, and a non-finite entry of P_k makes its row of P_k r non-finite (Inf times 0 is NaN).
-    if (!detail::all_finite(contribution)) return Status::NumericalFailure;
-    contributions_.col(levels_) = contribution;
-    velocity_ += contribution;
-    add_factor(projected_pinv, projected);
-    reports_[levels_] = LevelReport<Scalar>{outcome.sigma_min, outcome.damping, Scalar(1)};
+    if constexpr (kRows != Eigen::Dynamic && kRows <= kFactorRows) {
+      // A_k and P_k go straight into the next factor's storage, which counts only once the level
+      // succeeds (the padding is zeroed then).
+      auto projected = factor_task_[factors_].template topRows<kRows>();
+      auto projected_pinv = factor_pinv_[factors_].template leftCols<kRows>();
+      const Status status = resolve_level(jacobian, task_velocity, damping, projected, projected_pinv);
+      if (!ok(status)) return status;
+      factor_pinv_[factors_].template rightCols<kFactorRows - kRows>().setZero();
+      factor_task_[factors_].template bottomRows<kFactorRows - kRows>().setZero();
+      ++factors_;
+    } else {
+      // Larger levels are folded with every factor into E.
+      detail::PlainMatrix<Scalar, kRows, Inputs_, kMaxRows, Inputs_> projected(jacobian.rows(), inputs());
+      detail::PlainMatrix<Scalar, Inputs_, kRows, Inputs_, kMaxRows> projected_pinv(inputs(), jacobian.rows());
+      const Status status = resolve_level(jacobian, task_velocity, damping, projected, projected_pinv);
+      if (!ok(status)) return status;
+      for (int j = 0; j < factors_; ++j)
+        explicit_projector_.noalias() -= factor_pinv_[j].lazyProduct(factor_task_[j]);
+      factors_ = 0;
+      explicit_projector_.noalias() -= projected_pinv.lazyProduct(projected);
+      explicit_identity_ = false;
+    }
+    projector_current_ = false;
     ++levels_;
     return Status::Ok;
   }
@@ -192,6 +191,41 @@ class TaskStack {
   using FactorPinv = Eigen::Matrix<Scalar, Inputs_, kFactorRows>;
   using FactorTask = Eigen::Matrix<Scalar, kFactorRows, Inputs_>;
 
+  // One level into A_k (projected) and P_k (projected_pinv), its contribution and its report; the
+  // factors and E are left to push(). Nothing else changes on failure.
+  template <typename DerivedJ, typename DerivedX, typename DerivedA, typename DerivedP>
+  Status resolve_level(const Eigen::MatrixBase<DerivedJ>& jacobian, const Eigen::MatrixBase<DerivedX>& task_velocity,
+                       const AdaptiveDamping<Scalar>& damping, DerivedA& projected,
+                       DerivedP& projected_pinv) noexcept {
+    using Residual =
+        detail::PlainMatrix<Scalar, DerivedJ::RowsAtCompileTime, 1, DerivedJ::MaxRowsAtCompileTime, 1>;
+    project_rows(jacobian, projected);  // A_k = J_k N_{k-1}
+    detail::DampingOutcome<Scalar> outcome;
+    if (explicit_identity_ && factors_ == 0) {
+      // N_{k-1} = I: P_k = A_k^+.
+      if (!detail::damped_pseudo_inverse(projected, damping.threshold, damping.max_damping, projected_pinv,
+                                         outcome))
+        return Status::NumericalFailure;
+    } else {
+      detail::PlainMatrix<Scalar, Inputs_, DerivedJ::RowsAtCompileTime, Inputs_, DerivedJ::MaxRowsAtCompileTime>
+          pinv = decltype(pinv)::Zero(inputs(), jacobian.rows());
+      if (!detail::damped_pseudo_inverse(projected, damping.threshold, damping.max_damping, pinv, outcome))
+        return Status::NumericalFailure;
+      project_columns(pinv, projected_pinv);  // P_k = N_{k-1} A_k^+
+    }
+    const Residual residual = task_velocity - jacobian.lazyProduct(velocity_);
+    const Velocity contribution = projected_pinv.lazyProduct(residual);
+    // Finite but huge inputs (|J| ~ 1e300) overflow the Gram matrix into Inf and then NaN: refuse them
+    // before any state changes, so that no garbage command ever leaves the stack. One test covers the
+    // factors as well: a non-finite A_k has a non-finite diagonal in A_k A_k^T, which no factorization
+    // accepts, and a non-finite entry of P_k makes its row of P_k r non-finite (Inf times 0 is NaN).
+    if (!detail::all_finite(contribution)) return Status::NumericalFailure;
+    contributions_.col(levels_) = contribution;
+    velocity_ += contribution;
+    reports_[levels_] = LevelReport<Scalar>{outcome.sigma_min, outcome.damping, Scalar(1)};
+    return Status::Ok;
+  }
+
   // out = J N_{k-1} = J E - sum_j (J P_j) A_j.
   template <typename DerivedJ, typename DerivedOut>
   void project_rows(const Eigen::MatrixBase<DerivedJ>& jacobian, DerivedOut& out) const noexcept {
@@ -219,27 +253,6 @@ class TaskStack {
     for (int j = 0; j < factors_; ++j) {
       const Coupling coupling = factor_task_[j].lazyProduct(m);
       out.noalias() -= factor_pinv_[j].lazyProduct(coupling);
-    }
-  }
-
-  // Records N_k = N_{k-1} - P_k A_k: as a factor when the level has at most kFactorRows rows, else
-  // by folding every factor and this level into E.
-  template <typename DerivedP, typename DerivedA>
-  void add_factor(const DerivedP& projected_pinv, const DerivedA& projected) noexcept {
-    constexpr int kRows = DerivedA::RowsAtCompileTime;
-    projector_current_ = false;
-    if constexpr (kRows != Eigen::Dynamic && kRows <= kFactorRows) {
-      factor_pinv_[factors_].template leftCols<kRows>() = projected_pinv;
-      factor_pinv_[factors_].template rightCols<kFactorRows - kRows>().setZero();
-      factor_task_[factors_].template topRows<kRows>() = projected;
-      factor_task_[factors_].template bottomRows<kFactorRows - kRows>().setZero();
-      ++factors_;
-    } else {
-      for (int j = 0; j < factors_; ++j)
-        explicit_projector_.noalias() -= factor_pinv_[j].lazyProduct(factor_task_[j]);
-      factors_ = 0;
-      explicit_projector_.noalias() -= projected_pinv.lazyProduct(projected);
-      explicit_identity_ = false;
     }
   }
 
