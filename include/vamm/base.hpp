@@ -11,7 +11,6 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "vamm/detail/sincos.hpp"
 #include "vamm/error.hpp"
 
 namespace vamm {
@@ -21,9 +20,10 @@ namespace detail {
 // Rotation of the planar rates from the base frame into the world: x' = c vx - s vy, y' = s vx + c vy.
 template <typename Scalar_, typename Derived_>
 Eigen::Matrix<Scalar_, 3, 3> kinematics_planar_rotation(const Eigen::MatrixBase<Derived_>& q_b) noexcept {
-  const SinCos<Scalar_> yaw = sincos(Scalar_(q_b(2)));
+  const Scalar_ c = std::cos(q_b(2));
+  const Scalar_ s = std::sin(q_b(2));
   Eigen::Matrix<Scalar_, 3, 3> rotation;
-  rotation << yaw.cos, -yaw.sin, 0, yaw.sin, yaw.cos, 0, 0, 0, 1;
+  rotation << c, -s, 0, s, c, 0, 0, 0, 1;
   return rotation;
 }
 

@@ -16,7 +16,6 @@
 #include <type_traits>
 #include <vector>
 
-#include "vamm/detail/sincos.hpp"
 #include "vamm/error.hpp"
 #include "vamm/status.hpp"
 
@@ -146,9 +145,8 @@ class Chain {
         // Revolute about the frame's own z (every Gen3 joint): R Rz(q) turns only the first two columns,
         // and the axis is the third; 12 multiply-adds instead of an axis-angle matrix and a 3x3 product.
         axes_.col(i) = pose.linear().col(2);
-        const detail::SinCos<Scalar> angle = detail::sincos(q(i));
-        const Scalar c = angle.cos;
-        const Scalar s = angle.sin;
+        const Scalar c = std::cos(q(i));
+        const Scalar s = std::sin(q(i));
         const Vector3 x = pose.linear().col(0);
         const Vector3 y = pose.linear().col(1);
         pose.linear().col(0) = c * x + s * y;

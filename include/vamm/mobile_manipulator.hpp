@@ -41,9 +41,8 @@ inline constexpr BaseTaskRows<3> kBasePoseTask{{0, 1, 2}};
 template <typename Scalar_>
 Eigen::Transform<Scalar_, 3, Eigen::Isometry> mount_from_xyz_yaw(Scalar_ x, Scalar_ y, Scalar_ z,
                                                                  Scalar_ yaw) noexcept {
-  const detail::SinCos<Scalar_> angle = detail::sincos(yaw);
-  const Scalar_ c = angle.cos;
-  const Scalar_ s = angle.sin;
+  const Scalar_ c = std::cos(yaw);
+  const Scalar_ s = std::sin(yaw);
   Eigen::Transform<Scalar_, 3, Eigen::Isometry> transform =
       Eigen::Transform<Scalar_, 3, Eigen::Isometry>::Identity();
   transform.linear() << c, -s, Scalar_(0), s, c, Scalar_(0), Scalar_(0), Scalar_(0), Scalar_(1);

@@ -7,7 +7,6 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "vamm/detail/sincos.hpp"
 #include "vamm/pose.hpp"
 
 namespace vamm {
@@ -106,9 +105,8 @@ Quaternion<typename Derived::Scalar> quat_exp(const Eigen::MatrixBase<Derived>& 
     const Vector3<S> e = (S(0.5) - half2 / S(12)) * rotation_vector;
     return Quaternion<S>(S(1) - half2 / S(2) + half2 * half2 / S(24), e(0), e(1), e(2));
   }
-  const detail::SinCos<S> half_angle = detail::sincos(half);
-  const Vector3<S> e = (half_angle.sin / angle) * rotation_vector;
-  return Quaternion<S>(half_angle.cos, e(0), e(1), e(2));
+  const Vector3<S> e = (std::sin(half) / angle) * rotation_vector;
+  return Quaternion<S>(std::cos(half), e(0), e(1), e(2));
 }
 
 // The rotation vector of a unit quaternion, short way (angle in [0, pi]).
