@@ -141,9 +141,10 @@ class Admittance {
     // Per axis: M (v1 - v0) / dt + B vbar + K (e0 + dt vbar / 2) = f, with e1 = e0 + dt vbar.
     const ImpedanceGains<Scalar>& t = g.translational;
     const Vector3<Scalar> v0 = error_.twist.template head<3>();
-    const Vector3<Scalar> denominator = (Scalar(2) / dt) * t.mass + t.damping + half_dt * t.stiffness;
+    const Scalar two_over_dt = Scalar(2) / dt;
+    const Vector3<Scalar> denominator = two_over_dt * t.mass + t.damping + half_dt * t.stiffness;
     mean.template head<3>() = (drive.template head<3>() - t.stiffness.cwiseProduct(error_.position) +
-                               (Scalar(2) / dt) * t.mass.cwiseProduct(v0))
+                               two_over_dt * t.mass.cwiseProduct(v0))
                                   .cwiseQuotient(denominator);
 
     // The same with the spring of eq. 11 taken at the midpoint orientation exp(dt vbar / 2) (x) dQ0;
@@ -152,16 +153,18 @@ class Admittance {
     const ImpedanceGains<Scalar>& r = g.rotational;
     const Vector3<Scalar> w0 = error_.twist.template tail<3>();
     const Quaternion<Scalar> dq0 = error_.orientation;
-    const Vector3<Scalar> rotational_denominator =
-        (Scalar(2) / dt) * r.mass + r.damping + half_dt * r.stiffness;
-    const Vector3<Scalar> known = drive.template tail<3>() + (Scalar(2) / dt) * r.mass.cwiseProduct(w0);
+    // Each pass divides by the same denominator: its reciprocal once keeps the divisions, the slowest
+    // operations of the step, out of the passes' serial chain.
+    const Vector3<Scalar> rotational_reciprocal =
+        (two_over_dt * r.mass + r.damping + half_dt * r.stiffness).cwiseInverse();
+    const Vector3<Scalar> known = drive.template tail<3>() + two_over_dt * r.mass.cwiseProduct(w0);
     Vector3<Scalar> w_mean = Vector3<Scalar>::Zero();
     Quaternion<Scalar> midpoint = dq0;  // exp(0) (x) dQ0, exactly: the first pass
     for (int pass = 0; pass < kRotationalCorrections; ++pass) {
       const Vector3<Scalar> spring =
           Scalar(2) * quat_E(midpoint).transpose() * r.stiffness.cwiseProduct(midpoint.vec());  // eq. 11
       w_mean =
-          (known - spring + half_dt * r.stiffness.cwiseProduct(w_mean)).cwiseQuotient(rotational_denominator);
+          (known - spring + half_dt * r.stiffness.cwiseProduct(w_mean)).cwiseProduct(rotational_reciprocal);
       if (pass + 1 < kRotationalCorrections) midpoint = quat_mul(quat_exp((half_dt * w_mean).eval()), dq0);
     }
     mean.template tail<3>() = w_mean;

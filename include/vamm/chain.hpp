@@ -135,6 +135,12 @@ class Chain {
     if (!validation_.valid()) return Status::InvalidConfiguration;
     eigen_assert(q.size() == count_);
     if (!q.allFinite()) return Status::NonFiniteInput;
+    // Every sine and cosine first: they do not depend on each other, so the processor overlaps them,
+    // where inside the frame recursion each would wait for the frame before.
+    for (int i = 0; i < count_; ++i) {
+      sin_(i) = std::sin(q(i));
+      cos_(i) = std::cos(q(i));
+    }
     Transform pose = Transform::Identity();
     for (int i = 0; i < count_; ++i) {
       const Joint& joint = joints_[index(i)];
@@ -145,8 +151,8 @@ class Chain {
         // Revolute about the frame's own z (every Gen3 joint): R Rz(q) turns only the first two columns,
         // and the axis is the third; 12 multiply-adds instead of an axis-angle matrix and a 3x3 product.
         axes_.col(i) = pose.linear().col(2);
-        const Scalar c = std::cos(q(i));
-        const Scalar s = std::sin(q(i));
+        const Scalar c = cos_(i);
+        const Scalar s = sin_(i);
         const Vector3 x = pose.linear().col(0);
         const Vector3 y = pose.linear().col(1);
         pose.linear().col(0) = c * x + s * y;
@@ -191,6 +197,8 @@ class Chain {
     points_.setZero(3, count_);
     jacobian_.setZero(6, count_);
     positions_.setZero(count_);
+    sin_.setZero(count_);
+    cos_.setZero(count_);
     lower_.setZero(count_);
     upper_.setZero(count_);
     velocity_.setZero(count_);
@@ -255,6 +263,7 @@ class Chain {
   Eigen::Matrix<Scalar, 3, Joints_> axes_, points_;
   Jacobian jacobian_;
   JointVector positions_;
+  JointVector sin_, cos_;  // of the joint positions (read by the revolute z joints)
   Transform tool_pose_ = Transform::Identity();
 };
 

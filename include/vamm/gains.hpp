@@ -177,14 +177,17 @@ class VariableGains {
   }
 
   void adapt(const Wrench<Scalar>& drive, const AdmittanceError<Scalar>& error, Scalar dt) noexcept {
-    // The alpha filter is discretized exactly, so its time constant does not depend on dt.
-    const Scalar blend = parameters_.alpha_time_constant > Scalar(0)
-                             ? -std::expm1(-dt / parameters_.alpha_time_constant)
-                             : Scalar(1);
+    // The alpha filter is discretized exactly, so its time constant does not depend on dt. Its blend
+    // factor is recomputed only when dt changes (a fixed-rate loop pays one expm1, not one per cycle).
+    if (dt != blend_dt_) {
+      blend_ = parameters_.alpha_time_constant > Scalar(0) ? -std::expm1(-dt / parameters_.alpha_time_constant)
+                                                           : Scalar(1);
+      blend_dt_ = dt;
+    }
     adapt_part(drive.template head<3>(), error.twist.template head<3>(), parameters_.nominal.translational,
-               parameters_.translational, blend, dt, compliance_(0), gains_.translational);
+               parameters_.translational, blend_, dt, compliance_(0), gains_.translational);
     adapt_part(drive.template tail<3>(), error.twist.template tail<3>(), parameters_.nominal.rotational,
-               parameters_.rotational, blend, dt, compliance_(1), gains_.rotational);
+               parameters_.rotational, blend_, dt, compliance_(1), gains_.rotational);
   }
 
   void absorb_dissipation(Scalar) noexcept {}
@@ -221,6 +224,8 @@ class VariableGains {
   Parameters parameters_;
   AdmittanceGains<Scalar> gains_;
   Eigen::Matrix<Scalar, 2, 1> compliance_;  // filtered 1 - alpha, [translational, rotational]
+  Scalar blend_dt_ = Scalar(0);             // the dt that blend_ is for (0: none yet)
+  Scalar blend_ = Scalar(1);
 };
 
 template <typename Scalar_>

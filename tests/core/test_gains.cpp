@@ -261,3 +261,22 @@ TEST_CASE("a tank at its floor adapts nothing until damping has refilled it") {
   CHECK(tank.gain_law().tank_energy() > p.tank.min_energy);
   CHECK(tank.gains().translational.stiffness(0) < 1600.0);
 }
+
+TEST_CASE("the alpha filter follows its exact first-order response when dt changes between steps") {
+  // Under a constant force the filtered 1 - alpha relaxes as c(t) = c_ss + (1 - c_ss) exp(-t / tau),
+  // whatever the steps; a blend factor kept from an earlier dt would miss it.
+  auto p = vamm::paper_variable_parameters<double>();
+  const double tau = 0.02;
+  p.alpha_time_constant = tau;
+  vamm::VariableGains<double> law(p);
+  const Wrenchd drive = force(12.0, -5.0, 3.0);
+  const double f2 = drive.head<3>().squaredNorm();
+  const double steady = p.translational.xi / (p.translational.xi + f2);
+  double t = 0.0;
+  for (const double dt : {1e-3, 1e-3, 4e-3, 4e-3, 2.5e-4, 1e-3, 1e-2, 1e-3}) {
+    law.adapt(drive, vamm::AdmittanceError<double>{}, dt);
+    t += dt;
+    const double expected = steady + (1.0 - steady) * std::exp(-t / tau);
+    CHECK(1.0 - law.alpha()(0) == Approx(expected).epsilon(1e-12));
+  }
+}
