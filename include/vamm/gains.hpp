@@ -180,8 +180,9 @@ class VariableGains {
     // The alpha filter is discretized exactly, so its time constant does not depend on dt. Its blend
     // factor is recomputed only when dt changes (a fixed-rate loop pays one expm1, not one per cycle).
     if (dt != blend_dt_) {
-      blend_ = parameters_.alpha_time_constant > Scalar(0) ? -std::expm1(-dt / parameters_.alpha_time_constant)
-                                                           : Scalar(1);
+      blend_ = parameters_.alpha_time_constant > Scalar(0)
+                   ? -std::expm1(-dt / parameters_.alpha_time_constant)
+                   : Scalar(1);
       blend_dt_ = dt;
     }
     adapt_part(drive.template head<3>(), error.twist.template head<3>(), parameters_.nominal.translational,

@@ -147,7 +147,8 @@ class TaskStack {
     } else {
       // Larger levels are folded with every factor into E.
       detail::PlainMatrix<Scalar, kRows, Inputs_, kMaxRows, Inputs_> projected(jacobian.rows(), inputs());
-      detail::PlainMatrix<Scalar, Inputs_, kRows, Inputs_, kMaxRows> projected_pinv(inputs(), jacobian.rows());
+      detail::PlainMatrix<Scalar, Inputs_, kRows, Inputs_, kMaxRows> projected_pinv(inputs(),
+                                                                                    jacobian.rows());
       const Status status = resolve_level(jacobian, task_velocity, damping, projected, projected_pinv);
       if (!ok(status)) return status;
       for (int j = 0; j < factors_; ++j)
@@ -194,11 +195,14 @@ class TaskStack {
   // One level into A_k (projected) and P_k (projected_pinv), its contribution and its report; the
   // factors and E are left to push(). Nothing else changes on failure.
   template <typename DerivedJ, typename DerivedX, typename DerivedA, typename DerivedP>
-  Status resolve_level(const Eigen::MatrixBase<DerivedJ>& jacobian, const Eigen::MatrixBase<DerivedX>& task_velocity,
+  Status resolve_level(const Eigen::MatrixBase<DerivedJ>& jacobian,
+                       const Eigen::MatrixBase<DerivedX>& task_velocity,
                        const AdaptiveDamping<Scalar>& damping, DerivedA& projected,
                        DerivedP& projected_pinv) noexcept {
-    using Residual =
-        detail::PlainMatrix<Scalar, DerivedJ::RowsAtCompileTime, 1, DerivedJ::MaxRowsAtCompileTime, 1>;
+    constexpr int kRows = DerivedJ::RowsAtCompileTime;
+    constexpr int kMaxRows = DerivedJ::MaxRowsAtCompileTime;
+    using Inverse = detail::PlainMatrix<Scalar, Inputs_, kRows, Inputs_, kMaxRows>;
+    using Residual = detail::PlainMatrix<Scalar, kRows, 1, kMaxRows, 1>;
     project_rows(jacobian, projected);  // A_k = J_k N_{k-1}
     detail::DampingOutcome<Scalar> outcome;
     if (explicit_identity_ && factors_ == 0) {
@@ -207,8 +211,7 @@ class TaskStack {
                                          outcome))
         return Status::NumericalFailure;
     } else {
-      detail::PlainMatrix<Scalar, Inputs_, DerivedJ::RowsAtCompileTime, Inputs_, DerivedJ::MaxRowsAtCompileTime>
-          pinv = decltype(pinv)::Zero(inputs(), jacobian.rows());
+      Inverse pinv = Inverse::Zero(inputs(), jacobian.rows());
       if (!detail::damped_pseudo_inverse(projected, damping.threshold, damping.max_damping, pinv, outcome))
         return Status::NumericalFailure;
       project_columns(pinv, projected_pinv);  // P_k = N_{k-1} A_k^+

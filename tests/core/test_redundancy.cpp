@@ -302,6 +302,44 @@ TEST_CASE("the two-level stack reproduces eq. 6 and deeper levels respect every 
   }
 }
 
+TEST_CASE("a level of more than six rows is folded into the explicit projector and still gives eq. 6") {
+  std::mt19937 rng(15);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::Matrix<double, 7, kInputs> j = Eigen::Matrix<double, 7, kInputs>::Random();
+    const Matrix2x11 jb = random_base_jacobian(rng);
+    const Eigen::Matrix<double, 7, 1> xe = Eigen::Matrix<double, 7, 1>::Random();
+    const Eigen::Vector2d xb = 0.05 * random_vector<2>(rng);
+    vamm::TaskStack<double, kInputs> stack;
+    const vamm::AdaptiveDamping<double> none{0.0, 0.0};
+    REQUIRE(stack.push(j, xe, none) == vamm::Status::Ok);
+    REQUIRE(stack.push(jb, xb, none) == vamm::Status::Ok);
+    CHECK((stack.velocity() - eq6_reference(j, jb, xe, xb)).norm() < 1e-9 * (1.0 + stack.velocity().norm()));
+    CHECK(std::abs(stack.null_projector().trace() - 2.0) < 1e-9);  // 11 - 7 - 2
+  }
+}
+
+TEST_CASE("a level that fails leaves the stack, its velocity and its projector as they were") {
+  std::mt19937 rng(16);
+  const Matrix6x11 j = random_jacobian(rng);
+  const Matrix2x11 jb = random_base_jacobian(rng);
+  vamm::TaskStack<double, kInputs> stack;
+  const vamm::AdaptiveDamping<double> none{0.0, 0.0};
+  REQUIRE(stack.push(j, random_vector<6>(rng), none) == vamm::Status::Ok);
+  const Vector11 velocity = stack.velocity();
+  const Eigen::Matrix<double, kInputs, kInputs> projector = stack.null_projector();
+  // Finite, but its Gram matrix overflows: the level fails after its rows were projected.
+  const Matrix2x11 huge = 1e200 * jb;
+  CHECK(stack.push(huge, random_vector<2>(rng), none) == vamm::Status::NumericalFailure);
+  CHECK(stack.levels() == 1);
+  CHECK(stack.velocity() == velocity);
+  CHECK(stack.null_projector() == projector);
+  // The next level then goes where the failed one would have: eq. 6 with the EE level.
+  const Eigen::Vector2d xb = 0.05 * random_vector<2>(rng);
+  REQUIRE(stack.push(jb, xb, none) == vamm::Status::Ok);
+  CHECK((jb * stack.velocity() - xb).norm() < 1e-9);
+  CHECK((j * stack.velocity() - j * velocity).norm() < 1e-9);
+}
+
 TEST_CASE("velocity limits: the base task yields first and the EE direction is kept") {
   std::mt19937 rng(6);
   const Matrix6x11 j = random_jacobian(rng);
