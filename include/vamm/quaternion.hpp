@@ -97,14 +97,18 @@ Vector4<S> quat_rate(const Quaternion<S>& q, const Eigen::MatrixBase<Derived>& o
 template <typename Derived>
 Quaternion<typename Derived::Scalar> quat_exp(const Eigen::MatrixBase<Derived>& rotation_vector) noexcept {
   using S = typename Derived::Scalar;
-  const S angle = rotation_vector.norm();
-  const S half = S(0.5) * angle;
-  if (angle < S(1e-4)) {
+  // The branch is taken on |v|^2, so that the small-angle path needs no square root at all.
+  const S angle2 = rotation_vector.squaredNorm();
+  if (angle2 < S(1e-8)) {  // |v| < 1e-4
     // The first terms left out, h^4 / 480 of sin(h) / 2h and h^6 / 720 of cos(h), are below 1e-19.
-    const S half2 = half * half;
-    const Vector3<S> e = (S(0.5) - half2 / S(12)) * rotation_vector;
-    return Quaternion<S>(S(1) - half2 / S(2) + half2 * half2 / S(24), e(0), e(1), e(2));
+    // Multiplications by the constants' reciprocals (folded at compile time) rather than divisions,
+    // which are slow and sit on the admittance step's serial chain; the terms they scale are small.
+    const S half2 = S(0.25) * angle2;
+    const Vector3<S> e = (S(0.5) - half2 * (S(1) / S(12))) * rotation_vector;
+    return Quaternion<S>(S(1) - S(0.5) * half2 + half2 * half2 * (S(1) / S(24)), e(0), e(1), e(2));
   }
+  const S angle = std::sqrt(angle2);
+  const S half = S(0.5) * angle;
   const Vector3<S> e = (std::sin(half) / angle) * rotation_vector;
   return Quaternion<S>(std::cos(half), e(0), e(1), e(2));
 }
