@@ -135,9 +135,10 @@ class Chain {
     if (!validation_.valid()) return Status::InvalidConfiguration;
     eigen_assert(q.size() == count_);
     if (!q.allFinite()) return Status::NonFiniteInput;
-    // Every sine and cosine first: they do not depend on each other, so the processor overlaps them,
-    // where inside the frame recursion each would wait for the frame before.
+    // The z joints' sines and cosines first: they do not depend on each other, so the processor
+    // overlaps them, where inside the frame recursion each would wait for the frame before.
     for (int i = 0; i < count_; ++i) {
+      if (!z_axis_[index(i)]) continue;
       sin_(i) = std::sin(q(i));
       cos_(i) = std::cos(q(i));
     }
@@ -263,7 +264,7 @@ class Chain {
   Eigen::Matrix<Scalar, 3, Joints_> axes_, points_;
   Jacobian jacobian_;
   JointVector positions_;
-  JointVector sin_, cos_;  // of the joint positions (read by the revolute z joints)
+  JointVector sin_, cos_;  // of the revolute z joints' positions (zero for the other joints)
   Transform tool_pose_ = Transform::Identity();
 };
 

@@ -146,9 +146,8 @@ class TaskStack {
       ++factors_;
     } else {
       // Larger levels are folded with every factor into E.
-      detail::PlainMatrix<Scalar, kRows, Inputs_, kMaxRows, Inputs_> projected(jacobian.rows(), inputs());
-      detail::PlainMatrix<Scalar, Inputs_, kRows, Inputs_, kMaxRows> projected_pinv(inputs(),
-                                                                                    jacobian.rows());
+      LevelTask<kRows, kMaxRows> projected(jacobian.rows(), inputs());
+      LevelInverse<kRows, kMaxRows> projected_pinv(inputs(), jacobian.rows());
       const Status status = resolve_level(jacobian, task_velocity, damping, projected, projected_pinv);
       if (!ok(status)) return status;
       for (int j = 0; j < factors_; ++j)
@@ -191,6 +190,11 @@ class TaskStack {
   static constexpr int kFactorRows = 6;
   using FactorPinv = Eigen::Matrix<Scalar, Inputs_, kFactorRows>;
   using FactorTask = Eigen::Matrix<Scalar, kFactorRows, Inputs_>;
+  // A level's A_k (rows x inputs) and its A_k^+ or P_k (inputs x rows), for levels not kept as factors.
+  template <int Rows_, int MaxRows_>
+  using LevelTask = detail::PlainMatrix<Scalar, Rows_, Inputs_, MaxRows_, Inputs_>;
+  template <int Rows_, int MaxRows_>
+  using LevelInverse = detail::PlainMatrix<Scalar, Inputs_, Rows_, Inputs_, MaxRows_>;
 
   // One level into A_k (projected) and P_k (projected_pinv), its contribution and its report; the
   // factors and E are left to push(). Nothing else changes on failure.
@@ -201,7 +205,7 @@ class TaskStack {
                        DerivedP& projected_pinv) noexcept {
     constexpr int kRows = DerivedJ::RowsAtCompileTime;
     constexpr int kMaxRows = DerivedJ::MaxRowsAtCompileTime;
-    using Inverse = detail::PlainMatrix<Scalar, Inputs_, kRows, Inputs_, kMaxRows>;
+    using Inverse = LevelInverse<kRows, kMaxRows>;
     using Residual = detail::PlainMatrix<Scalar, kRows, 1, kMaxRows, 1>;
     project_rows(jacobian, projected);  // A_k = J_k N_{k-1}
     detail::DampingOutcome<Scalar> outcome;

@@ -270,6 +270,24 @@ TEST_CASE("adaptive EE damping: exactly zero away from the singularity, DLS-boun
   CHECK(fine < 1e-2 * xe.norm() / threshold);
 }
 
+namespace {
+
+// An undamped stack of the EE level and the base level, checked against eq. 6 written out with SVD.
+template <int Rows>
+vamm::TaskStack<double, kInputs> undamped_two_level_stack(const Eigen::Matrix<double, Rows, kInputs>& j,
+                                                          const Matrix2x11& jb,
+                                                          const Eigen::Matrix<double, Rows, 1>& xe,
+                                                          const Eigen::Vector2d& xb) {
+  vamm::TaskStack<double, kInputs> stack;
+  const vamm::AdaptiveDamping<double> none{0.0, 0.0};
+  REQUIRE(stack.push(j, xe, none) == vamm::Status::Ok);
+  REQUIRE(stack.push(jb, xb, none) == vamm::Status::Ok);
+  CHECK((stack.velocity() - eq6_reference(j, jb, xe, xb)).norm() < 1e-9 * (1.0 + stack.velocity().norm()));
+  return stack;
+}
+
+}  // namespace
+
 TEST_CASE("the two-level stack reproduces eq. 6 and deeper levels respect every level above") {
   std::mt19937 rng(5);
   for (int trial = 0; trial < 10; ++trial) {
@@ -277,12 +295,8 @@ TEST_CASE("the two-level stack reproduces eq. 6 and deeper levels respect every 
     const Matrix2x11 jb = random_base_jacobian(rng);
     const Vector6 xe = random_vector<6>(rng);
     const Eigen::Vector2d xb = 0.05 * random_vector<2>(rng);
-
-    vamm::TaskStack<double, kInputs> stack;
+    vamm::TaskStack<double, kInputs> stack = undamped_two_level_stack(j, jb, xe, xb);
     const vamm::AdaptiveDamping<double> none{0.0, 0.0};
-    REQUIRE(stack.push(j, xe, none) == vamm::Status::Ok);
-    REQUIRE(stack.push(jb, xb, none) == vamm::Status::Ok);
-    CHECK((stack.velocity() - eq6_reference(j, jb, xe, xb)).norm() < 1e-9 * (1.0 + stack.velocity().norm()));
 
     // A third level (two joint-space rows) within the 11 - 6 - 2 = 3 remaining dimensions.
     const Eigen::Matrix<double, 2, kInputs> j3 = Eigen::Matrix<double, 2, kInputs>::Random();
@@ -309,11 +323,7 @@ TEST_CASE("a level of more than six rows is folded into the explicit projector a
     const Matrix2x11 jb = random_base_jacobian(rng);
     const Eigen::Matrix<double, 7, 1> xe = Eigen::Matrix<double, 7, 1>::Random();
     const Eigen::Vector2d xb = 0.05 * random_vector<2>(rng);
-    vamm::TaskStack<double, kInputs> stack;
-    const vamm::AdaptiveDamping<double> none{0.0, 0.0};
-    REQUIRE(stack.push(j, xe, none) == vamm::Status::Ok);
-    REQUIRE(stack.push(jb, xb, none) == vamm::Status::Ok);
-    CHECK((stack.velocity() - eq6_reference(j, jb, xe, xb)).norm() < 1e-9 * (1.0 + stack.velocity().norm()));
+    const vamm::TaskStack<double, kInputs> stack = undamped_two_level_stack(j, jb, xe, xb);
     CHECK(std::abs(stack.null_projector().trace() - 2.0) < 1e-9);  // 11 - 7 - 2
   }
 }
