@@ -99,7 +99,9 @@ void bind_redundancy(py::module_& m) {
 
   py::class_<LevelReport<double>>(m, "LevelReport", "What the resolution did on one priority level.")
       .def_readonly("sigma_min", &LevelReport<double>::sigma_min,
-                    "lower bound (within 1.7 %) of the smallest singular value of J_k N_{k-1}")
+                    "lower bound of the smallest singular value of J_k N_{k-1}: within 1.7 % of it "
+                    "where it is below 1.017 x the damping threshold (exact for two rows), above that "
+                    "only certified to exceed the threshold")
       .def_readonly("damping", &LevelReport<double>::damping,
                     "lambda applied (eq. 5); 0 away from singularities")
       .def_readonly("scale", &LevelReport<double>::scale, "factor the velocity limits applied to this level")

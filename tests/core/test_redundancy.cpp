@@ -122,33 +122,62 @@ TEST_CASE("the smallest-eigenvalue bound from the inverse is a tight lower bound
 }
 
 TEST_CASE("the bound stops early only where all squarings would also show no damping") {
-  // Wherever the full bound is below the threshold (damping acts) the early-stopping bound must be that
-  // same smooth function, bit for bit; above it, both stay within the worst-case factor of lambda_min.
+  // Wherever lambda_min is below the threshold times the margin c^(1/16) (damping acts or nearly does)
+  // the early-stopping bound must be the full smooth function, bit for bit; above it, it may stop early,
+  // and then it still is a lower bound that proves lambda_min above the threshold with that margin.
   std::mt19937 rng(4);
-  const double worst = std::pow((1.0 + std::sqrt(6.0)) / 2.0, -1.0 / 16.0);
-  int stopped_early = 0, damped = 0;
+  const double margin = std::pow((1.0 + std::sqrt(6.0)) / 2.0, 1.0 / 16.0);
+  int stopped_early = 0, full_bound = 0;
   for (int trial = 0; trial < 400; ++trial) {
     const Matrix6x11 a = random_jacobian(rng);
     Eigen::Matrix<double, 6, 6> s = a * a.transpose();
     s += std::pow(10.0, -trial % 6) * Eigen::Matrix<double, 6, 6>::Identity();
     const Eigen::Matrix<double, 6, 6> w = s.inverse();
     const double exact = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s).eigenvalues()(0);
-    // Thresholds around lambda_min, where the early stop is closest to changing the damping.
-    const double threshold2 = exact * std::pow(10.0, 0.05 * ((trial % 9) - 4));
+    // Thresholds from well below lambda_min to above it.
+    const double threshold2 = exact * std::pow(10.0, 0.1 * ((trial % 13) - 9));
     const double full = vamm::detail::smallest_eigenvalue_from_inverse(w);
     const double early = vamm::detail::smallest_eigenvalue_from_inverse(w, threshold2);
     CHECK(early <= exact * (1.0 + 1e-10));
-    CHECK(early >= worst * exact * (1.0 - 1e-10));
-    if (full < threshold2) {
+    if (exact < threshold2 * margin) {
       CHECK(early == full);
-      ++damped;
-    } else {
-      CHECK(early >= threshold2);
-      stopped_early += early != full;
+      ++full_bound;
+    } else if (early != full) {
+      CHECK(early >= threshold2 * margin * (1.0 - 1e-12));
+      CHECK(full >= threshold2);  // the damping is zero by either
+      ++stopped_early;
     }
   }
-  CHECK(damped > 50);  // both branches are exercised
+  CHECK(full_bound > 50);  // both branches are exercised
   CHECK(stopped_early > 50);
+}
+
+TEST_CASE("a two-row level's inverse and smallest eigenvalue in closed form match Eigen's") {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::Matrix<double, 2, 11> a;
+    for (int i = 0; i < a.size(); ++i) a(i) = uniform(rng);
+    // Nearly parallel rows in some trials, down to a condition number of about 1e6 of A A^T.
+    a.row(1) = a.row(0) + std::pow(10.0, -(trial % 4)) * a.row(1);
+    const Eigen::Matrix2d s = a * a.transpose();
+    Eigen::Matrix2d inverse;
+    REQUIRE(vamm::detail::invert_symmetric_2x2(s, inverse));
+    const Eigen::Matrix2d reference = Eigen::FullPivLU<Eigen::Matrix2d>(s).inverse();
+    CHECK((inverse - reference).norm() <= 1e-9 * reference.norm());
+    CHECK((s * inverse - Eigen::Matrix2d::Identity()).norm() <= 1e-9);
+    CHECK(inverse(0, 1) == inverse(1, 0));
+    const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(s).eigenvalues()(0);
+    CHECK(vamm::detail::smallest_eigenvalue_2x2(s) == Approx(smallest).epsilon(1e-8));
+  }
+  Eigen::Matrix2d inverse = Eigen::Matrix2d::Zero();
+  const Eigen::Matrix2d singular = (Eigen::Matrix2d() << 1.0, 2.0, 2.0, 4.0).finished();
+  const Eigen::Matrix2d indefinite = (Eigen::Matrix2d() << 1.0, 0.0, 0.0, -1.0).finished();
+  const Eigen::Matrix2d not_finite = (Eigen::Matrix2d() << 1.0, 0.0, 0.0, std::nan("")).finished();
+  CHECK_FALSE(vamm::detail::invert_symmetric_2x2(singular, inverse));
+  CHECK_FALSE(vamm::detail::invert_symmetric_2x2(indefinite, inverse));
+  CHECK_FALSE(vamm::detail::invert_symmetric_2x2(not_finite, inverse));
+  CHECK(inverse.isZero());  // failure leaves the output alone
 }
 
 TEST_CASE("the EE-level null-space projector is exact away from singularities: J N = 0") {
@@ -238,7 +267,8 @@ TEST_CASE("adaptive EE damping: exactly zero away from the singularity, DLS-boun
     const auto [result, sigmas] = solve_at(sigma);
     CHECK(result.ee.damping == 0.0);
     CHECK(result.ee.sigma_min <= sigma * (1 + 1e-9));
-    CHECK(result.ee.sigma_min >= 0.983 * sigma);
+    // Within 1.7 % of the true value, or (after the bound's early stop) at least the threshold.
+    CHECK((result.ee.sigma_min >= 0.983 * sigma || result.ee.sigma_min >= threshold));
   }
   for (double sigma : {0.0, 1e-6, 0.005, 0.015, 0.019}) {
     const auto [result, sigmas] = solve_at(sigma);

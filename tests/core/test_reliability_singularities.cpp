@@ -159,8 +159,9 @@ void check_bounds(const Solved& solved, const Resolution::Config& config) {
     const double residual = (base_task() - solved.jb * ref.ee).norm();
     CHECK(ref.base.norm() <= residual / (2.0 * solved.base.damping) * (1.0 + 1e-9));
   }
-  // The reported sigma_min is a lower bound of the true one within 1.7 % (dls.hpp), and lambda obeys
-  // lambda^2 = (1 - (sigma / threshold)^2) lambda_max^2 below the threshold, zero above.
+  // The reported sigma_min is a lower bound of the true one, within 1.7 % of it or else (the bound's
+  // early stop, dls.hpp) at least the threshold, and lambda obeys lambda^2 = (1 - (sigma / threshold)^2)
+  // lambda_max^2 below the threshold, zero above.
   const struct {
     const vamm::LevelReport<double>& report;
     double sigma;
@@ -169,7 +170,8 @@ void check_bounds(const Solved& solved, const Resolution::Config& config) {
                 {solved.base, ref.base_sigma_min, config.base_damping}};
   for (const auto& level : levels) {
     CHECK(level.report.sigma_min <= level.sigma * (1.0 + 1e-9) + 1e-12);
-    CHECK(level.report.sigma_min >= 0.983 * level.sigma - 1e-9);
+    CHECK((level.report.sigma_min >= 0.983 * level.sigma - 1e-9 ||
+           level.report.sigma_min >= level.law.threshold));
     const double s = level.report.sigma_min / level.law.threshold;
     const double expected = s < 1.0 ? level.law.max_damping * std::sqrt(1.0 - s * s) : 0.0;
     CHECK(level.report.damping == Approx(expected).margin(1e-12));

@@ -1,8 +1,9 @@
 #pragma once
 // Heap-free damped least squares for small fixed-size matrices: the damped pseudo-inverse
-// A^T (A A^T + lambda^2 I)^-1 of eq. 5 through a Cholesky factor, and a lower bound of the smallest
-// singular value of A obtained from the inverse Gram matrix that the undamped pseudo-inverse needs
-// anyway (no SVD, no eigensolver: those reference the heap even for fixed sizes).
+// A^T (A A^T + lambda^2 I)^-1 of eq. 5 through a Cholesky factor (in closed form for two rows), and a
+// lower bound of the smallest singular value of A obtained from the inverse Gram matrix that the
+// undamped pseudo-inverse needs anyway (no SVD, no eigensolver: those reference the heap even for
+// fixed sizes).
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -72,14 +73,15 @@ Scalar power_of_two_power(Scalar x, int n) noexcept {
 // lambda_min (c^(-1/32) on a singular value: 0.983 for r = 6), and is exact for r <= 2, where no
 // squaring is needed. It errs on the side of damping early, never late.
 //
-// Early stop: on every P_m, f_m <= lambda_max(P_m) <= b_m (f_m = tr(P_m^2) <= lambda_max tr(P_m)), so
-// b_m alone is certified within (b_m / f_m)^(1/2^m) on lambda_max(W). The squarings stop at P_m when
-// that is already within c^(1/16) and the bound shows lambda_min >= no_damping_above with a margin
-// c^(1/16): all squarings would then also give at least no_damping_above. With no_damping_above the
-// damping threshold squared, the damping is zero either way, and the full bound, a smooth function of
-// S (no start vector that could be orthogonal to the wanted eigenvector, no jump when eigenvalues
-// cross), is computed wherever damping acts: the command stays continuous. Typical arm poses stop
-// after two or three squarings: their smallest singular value is well separated.
+// Early stop: the full bound B_4 on lambda_max(W) lies within c^(1/16) of lambda_max(W), which every
+// partial bound B_m (from P_m) is at least. So once B_m c^(1/16) <= 1 / no_damping_above, the full bound
+// too shows lambda_min >= no_damping_above, and the squarings stop there. With no_damping_above the
+// damping threshold squared, the damping is zero either way; wherever damping acts (or is within the
+// factor c^(1/16) of acting) the full bound, a smooth function of S (no start vector that could be
+// orthogonal to the wanted eigenvector, no jump when eigenvalues cross), is computed: the command stays
+// continuous. The price is the accuracy of the value returned after an early stop: it is still a lower
+// bound of lambda_min, and at least c^(1/16) no_damping_above, but only certified within c^(-1/2^m) of
+// lambda_min (c^(-1) at m = 0). Typical arm poses stop before the first squaring.
 template <typename Derived>
 typename Derived::Scalar smallest_eigenvalue_from_inverse(
     const Eigen::MatrixBase<Derived>& inverse,
@@ -97,8 +99,8 @@ typename Derived::Scalar smallest_eigenvalue_from_inverse(
   // lambda_max(P_m)^2 = f_m lambda_max(P_{m+1}). Unrolled from the bound b on the last P_m,
   // lambda_max(W) <= tr(W) sqrt(f_0 sqrt(f_1 ... sqrt(f_{m-1} b))): m square roots, no pow(). Each
   // f_m lies in [1/r, 1], so nothing under- or overflows. target is what lambda_max(P_m) must stay
-  // under for lambda_min >= no_damping_above; comparisons with c^(1/2^(M-m)) are made as
-  // 2^(M - m)-th powers, so that no root of c is needed.
+  // under for lambda_min >= no_damping_above; the comparison with c^(1/2^(M-m)) (the margin c^(1/16)
+  // on W, carried to P_m) is made as a 2^(M - m)-th power, so that no root of c is needed.
   const int squarings = rows <= 2 ? 0 : kInverseSquarings;
   Scalar frobenius2[kInverseSquarings];
   Scalar target = Scalar(1) / (no_damping_above * trace);
@@ -106,9 +108,7 @@ typename Derived::Scalar smallest_eigenvalue_from_inverse(
   Scalar largest = largest_eigenvalue_bound(f, rows);
   int m = 0;
   for (; m < squarings; ++m) {
-    const int left = squarings - m;
-    if (power_of_two_power(largest / f, left) <= worst && power_of_two_power(target / largest, left) >= worst)
-      break;
+    if (power_of_two_power(target / largest, squarings - m) >= worst) break;
     frobenius2[m] = f;
     symmetric_square_scaled(power, Scalar(1) / f);
     target = target * target / f;
@@ -127,6 +127,56 @@ Scalar adaptive_damping_squared(Scalar sigma_min, Scalar threshold, Scalar max_d
   if (!(sigma_min < threshold)) return Scalar(0);
   const Scalar ratio = sigma_min / threshold;
   return (Scalar(1) - ratio * ratio) * max_damping * max_damping;
+}
+
+// The inverse of a symmetric 2 x 2 matrix [a b; b c] as its adjugate over det = a c - b^2 (the base
+// level's x-y task: one division, no factorization). False unless a > 0 and det > 0, both finite: the
+// pivots a and det / a of its L D L^T factorization, so the same matrices pass as through Cholesky.
+template <typename Matrix2>
+bool invert_symmetric_2x2(const Matrix2& s, Matrix2& inverse) noexcept {
+  using Scalar = typename Matrix2::Scalar;
+  const Scalar a = s.coeff(0, 0), b = s.coeff(1, 0), c = s.coeff(1, 1);
+  const Scalar determinant = a * c - b * b;
+  if (!(a > Scalar(0)) || !(determinant > Scalar(0)) || !std::isfinite(a) || !std::isfinite(determinant))
+    return false;
+  const Scalar reciprocal = Scalar(1) / determinant;
+  inverse.coeffRef(0, 0) = c * reciprocal;
+  inverse.coeffRef(1, 1) = a * reciprocal;
+  inverse.coeffRef(0, 1) = inverse.coeffRef(1, 0) = -b * reciprocal;
+  return true;
+}
+
+// lambda_min of a symmetric positive definite [a b; b c], exactly, as det / lambda_max with lambda_max =
+// (a + c)/2 + sqrt(((a - c)/2)^2 + b^2): positive whenever det is (invert_symmetric_2x2 accepted the
+// matrix), where the textbook (a + c)/2 - sqrt(...) may round to zero or below near a singularity.
+template <typename Matrix2>
+typename Matrix2::Scalar smallest_eigenvalue_2x2(const Matrix2& s) noexcept {
+  using Scalar = typename Matrix2::Scalar;
+  const Scalar a = s.coeff(0, 0), b = s.coeff(1, 0), c = s.coeff(1, 1);
+  const Scalar half_difference = Scalar(0.5) * (a - c);
+  return (a * c - b * b) / (Scalar(0.5) * (a + c) + std::sqrt(half_difference * half_difference + b * b));
+}
+
+// S^-1 for the Gram matrix S = A A^T; false unless S is numerically positive definite and finite.
+template <typename Gram>
+bool invert_gram(const Gram& gram, Gram& inverse) noexcept {
+  if constexpr (Gram::RowsAtCompileTime == 2) {
+    return invert_symmetric_2x2(gram, inverse);
+  } else {
+    const Cholesky<Gram> llt(gram);
+    if (llt.ok()) llt.inverse(inverse);
+    return llt.ok();
+  }
+}
+
+// A lower bound of lambda_min(S) from S and its inverse: exact for two rows, the bound above otherwise.
+template <typename Gram>
+typename Gram::Scalar smallest_gram_eigenvalue(const Gram& gram, const Gram& inverse,
+                                               typename Gram::Scalar no_damping_above) noexcept {
+  if constexpr (Gram::RowsAtCompileTime == 2)
+    return smallest_eigenvalue_2x2(gram);
+  else
+    return smallest_eigenvalue_from_inverse(inverse, no_damping_above);
 }
 
 // What one damped pseudo-inverse found out: sigma_min is the lower bound above (0 when A A^T is not
@@ -153,19 +203,16 @@ bool damped_pseudo_inverse(const Eigen::MatrixBase<DerivedA>& a, typename Derive
 
   const Gram gram = a.lazyProduct(a.transpose());
   Gram inverse = Gram::Identity(a.rows(), a.rows());
-  Cholesky<Gram> llt(gram);
-  const bool regular = llt.ok();
-  if (regular) llt.inverse(inverse);
+  const bool regular = invert_gram(gram, inverse);
   outcome.sigma_min =
-      regular ? std::sqrt(smallest_eigenvalue_from_inverse(inverse, threshold * threshold)) : Scalar(0);
+      regular ? std::sqrt(smallest_gram_eigenvalue(gram, inverse, threshold * threshold)) : Scalar(0);
 
   const Scalar damping2 = adaptive_damping_squared(outcome.sigma_min, threshold, max_damping);
   outcome.damping = std::sqrt(damping2);
   if (damping2 > Scalar(0)) {
     Gram damped = gram;
     damped.diagonal().array() += damping2;
-    if (!llt.compute(damped)) return false;
-    llt.inverse(inverse);
+    if (!invert_gram(damped, inverse)) return false;
   } else if (!regular) {
     return false;
   }
