@@ -58,8 +58,8 @@ struct LevelReport {
   // Lower bound of the smallest singular value of J_k N_{k-1}: within 1.7 % of it wherever it is below
   // 1.017 times the damping threshold (exact for two rows); above, only certified to exceed the threshold.
   Scalar_ sigma_min = Scalar_(0);
-  Scalar_ damping = Scalar_(0);    // lambda applied (eq. 5); exactly 0 away from a singularity
-  Scalar_ scale = Scalar_(1);      // factor applied to this level's contribution by the velocity limits
+  Scalar_ damping = Scalar_(0);  // lambda applied (eq. 5); exactly 0 away from a singularity
+  Scalar_ scale = Scalar_(1);    // factor applied to this level's contribution by the velocity limits
 };
 
 // An N-level priority stack over Inputs_ joint/wheel inputs (fixed or Eigen::Dynamic). clear(), then
