@@ -119,6 +119,7 @@ class TaskStack {
     explicit_identity_ = true;
     factors_ = 0;
     projector_current_ = false;
+    orthogonal_projector_ = true;
     contributions_.setZero();
     levels_ = 0;
   }
@@ -159,6 +160,9 @@ class TaskStack {
       explicit_identity_ = false;
     }
     projector_current_ = false;
+    // An undamped level keeps N_k an orthogonal projector: N_{k-1} - A_k^+ A_k removes the row space of
+    // A_k, which lies in the range of N_{k-1}. A damped one does not (A_k^+ A_k is then no projector).
+    orthogonal_projector_ = orthogonal_projector_ && reports_[levels_].damping == Scalar(0);
     ++levels_;
     return Status::Ok;
   }
@@ -211,8 +215,10 @@ class TaskStack {
     using Residual = detail::PlainMatrix<Scalar, kRows, 1, kMaxRows, 1>;
     project_rows(jacobian, projected);  // A_k = J_k N_{k-1}
     detail::DampingOutcome<Scalar> outcome;
-    if (explicit_identity_ && factors_ == 0) {
-      // N_{k-1} = I: P_k = A_k^+.
+    if (orthogonal_projector_) {
+      // N_{k-1} is an orthogonal projector (the identity, or every level above undamped), so
+      // A_k^+ = A_k^T (A_k A_k^T + lambda^2 I)^-1 = N_{k-1} J_k^T (...)^-1 already lies in its range and
+      // P_k = N_{k-1} A_k^+ = A_k^+: the product is skipped.
       if (!detail::damped_pseudo_inverse(projected, damping.threshold, damping.max_damping, projected_pinv,
                                          outcome))
         return Status::NumericalFailure;
@@ -292,6 +298,7 @@ class TaskStack {
   mutable Projector null_projector_;  // E - sum_j P_j A_j, formed on demand
   mutable bool projector_current_ = false;
   bool explicit_identity_ = true;
+  bool orthogonal_projector_ = true;  // N_k symmetric and idempotent: no level so far was damped
   int factors_ = 0;
   FactorPinv factor_pinv_[MaxLevels_];  // P_j, zero columns beyond the level's rows
   FactorTask factor_task_[MaxLevels_];  // A_j, zero rows beyond the level's rows

@@ -358,6 +358,68 @@ TEST_CASE("a level of more than six rows is folded into the explicit projector a
   }
 }
 
+namespace {
+
+// A^T (A A^T + lambda^2 I)^-1, written out.
+Eigen::MatrixXd damped_pinv(const Eigen::MatrixXd& a, double lambda) {
+  const Eigen::MatrixXd gram =
+      a * a.transpose() + lambda * lambda * Eigen::MatrixXd::Identity(a.rows(), a.rows());
+  return a.transpose() * gram.inverse();
+}
+
+// The priority stack with an explicit projector, P_k = N_{k-1} A_k^+ for every level (eq. 6's form), at
+// the damping that the library reports for each level.
+struct ExplicitStack {
+  Eigen::VectorXd velocity = Eigen::VectorXd::Zero(kInputs);
+  Eigen::MatrixXd projector = Eigen::MatrixXd::Identity(kInputs, kInputs);
+  void push(const Eigen::MatrixXd& j, const Eigen::VectorXd& x, double lambda, bool project = true) {
+    const Eigen::MatrixXd a = j * projector;
+    const Eigen::MatrixXd p =
+        project ? Eigen::MatrixXd(projector * damped_pinv(a, lambda)) : damped_pinv(a, lambda);
+    velocity += p * (x - j * velocity);
+    projector -= p * a;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("N_{k-1} A_k^+ is skipped only below undamped levels, where it equals A_k^+") {
+  std::mt19937 rng(17);
+  const vamm::AdaptiveDamping<double> damping{0.02, 0.05};
+  Vector6 sigmas;
+  sigmas << 2.0, 1.5, 1.0, 0.7, 0.4, 0.004;  // below the threshold: this level is damped
+  const Matrix6x11 singular = jacobian_with_singular_values(sigmas);
+  const Matrix6x11 regular = random_jacobian(rng);
+  const Eigen::Matrix<double, 2, kInputs> j2 = Eigen::Matrix<double, 2, kInputs>::Random();
+  const Eigen::Matrix<double, 2, kInputs> j3 = Eigen::Matrix<double, 2, kInputs>::Random();
+  const Vector6 x1 = random_vector<6>(rng);
+  const Eigen::Vector2d x2 = random_vector<2>(rng), x3 = random_vector<2>(rng);
+  for (const bool damped_on_top : {false, true}) {
+    // Damped on top: the lower levels need N_{k-1}. Damped second: only the level below it needs it.
+    const Matrix6x11& j1 = damped_on_top ? singular : regular;
+    const Eigen::Matrix<double, 2, kInputs> j2_used =
+        damped_on_top ? j2 : Eigen::Matrix<double, 2, kInputs>(1e-3 * j2);
+    vamm::TaskStack<double, kInputs> stack;
+    REQUIRE(stack.push(j1, x1, damping) == vamm::Status::Ok);
+    REQUIRE(stack.push(j2_used, x2, damping) == vamm::Status::Ok);
+    REQUIRE(stack.push(j3, x3, damping) == vamm::Status::Ok);
+    const int damped_level = damped_on_top ? 0 : 1;
+    REQUIRE(stack.report(damped_level).damping > 0.0);
+    REQUIRE(stack.report(1 - damped_level).damping == 0.0);
+    ExplicitStack reference, skipping;
+    const Eigen::MatrixXd jacobians[] = {j1, j2_used, j3};
+    const Eigen::VectorXd tasks[] = {x1, x2, x3};
+    for (int k = 0; k < 3; ++k) {
+      reference.push(jacobians[k], tasks[k], stack.report(k).damping);
+      skipping.push(jacobians[k], tasks[k], stack.report(k).damping, false);
+    }
+    CHECK((stack.velocity() - reference.velocity).norm() <= 1e-9 * (1.0 + reference.velocity.norm()));
+    CHECK((stack.null_projector() - reference.projector).norm() <= 1e-9);
+    // Negative control: skipping the product below the damped level would be visibly wrong.
+    CHECK((skipping.velocity - reference.velocity).norm() > 1e-6);
+  }
+}
+
 TEST_CASE("a level that fails leaves the stack, its velocity and its projector as they were") {
   std::mt19937 rng(16);
   const Matrix6x11 j = random_jacobian(rng);
