@@ -95,6 +95,29 @@ def test_two_level_stack_is_eq6_and_deeper_levels_respect_those_above(tasks):
     assert np.trace(stack.null_projector) == pytest.approx(0.0, abs=1e-8)  # 6 + 2 + 3 = 11
 
 
+def test_levels_below_a_damped_level_are_projected_as_eq6_writes_them():
+    """P_k = N_{k-1} A_k^+ written out with numpy; the library skips the product only while every level
+    above is undamped (where it changes nothing), so a damped top level must still project the rest."""
+    rng = np.random.default_rng(8)
+    U, _, Vt = np.linalg.svd(rng.uniform(-1, 1, (6, 11)), full_matrices=False)
+    J1 = U @ np.diag([2.0, 1.5, 1.0, 0.7, 0.4, 0.004]) @ Vt  # below the threshold: damped
+    levels = [(J1, rng.uniform(-1, 1, 6)), (rng.uniform(-1, 1, (2, 11)), rng.uniform(-1, 1, 2)),
+              (rng.uniform(-1, 1, (2, 11)), rng.uniform(-1, 1, 2))]
+    damping = vamm.AdaptiveDamping(0.02, 0.05)
+    stack = vamm.TaskStack(11)
+    for Jk, xk in levels:
+        assert stack.push(Jk, xk, damping) == vamm.Status.OK
+    assert stack.report(0).damping > 0.0
+    v, N = np.zeros(11), np.eye(11)
+    for k, (Jk, xk) in enumerate(levels):
+        A = Jk @ N
+        lam2 = stack.report(k).damping ** 2
+        P = N @ A.T @ np.linalg.inv(A @ A.T + lam2 * np.eye(len(xk)))
+        v, N = v + P @ (xk - Jk @ v), N - P @ A
+    np.testing.assert_allclose(stack.velocity, v, atol=1e-9)
+    np.testing.assert_allclose(stack.null_projector, N, atol=1e-9)
+
+
 def test_bad_input_and_bad_configuration(tasks):
     J, Jb, xe, xb = tasks
     bad = xe.copy()
