@@ -10,6 +10,7 @@ import pytest
 import distributed
 
 import vamm.experiments as experiments
+from vamm.experiments import door
 import vamm.sim  # noqa: F401 - the experiments need the harness
 
 PAIR = (list, tuple)
@@ -113,10 +114,21 @@ def test_door_one_trial_per_scenario(tmp_path):
         assert block["door_angle_rad"][0] >= np.radians(30.0)
         # The paper's bound on the force of the door manipulation (Sec. 4.3): < 30 N.
         assert block["peak_ee_force_n"][0] < 30.0, name
+        # Phase E in the door's axes: the three components of the force at E's peak make up a force no
+        # larger than the D-E peak (E lies within D-E), and the mean torque about one axis stays under
+        # the peak torque's magnitude.
+        push = {key: block[key][0] for key in door.PUSH_METRICS}
+        components = np.array([push["push_force_tangential_n"], push["push_force_radial_n"],
+                               push["push_force_vertical_n"]])
+        assert np.all(components >= 0.0), name
+        assert np.linalg.norm(components) <= block["peak_ee_force_n"][0] * (1 + 1e-9), name
+        for key in ("push_torque_lever_axis_nm", "push_torque_vertical_nm"):
+            assert push[key] <= block["peak_ee_torque_nm"][0], (name, key)
+        assert 0.0 < push["push_lever_angle_rad"] <= np.radians(45.0) + 0.01, name
     # Reported, not asserted: the door swings wherever the tool pushes it, so the force of phases D-E is
-    # the door's own resistance (closer, damping, friction: about 10 N at the handle) under either law;
-    # the stiffness sets the admittance's deflection instead (about 17 mm at the variable law's 600 N/m,
-    # 6 mm at the fixed 1600 N/m). Measured fixed / variable: about 1.1, not the paper's >= 1.3.
+    # mostly the door's own resistance (closer, damping, friction: about 10 N at the handle, the
+    # tangential component) under either law; the stiffness sets only the radial and vertical mismatch
+    # forces. Measured fixed / variable: about 1.1, not the issue's >= 1.3.
     assert summary["fixed_to_variable_peak_force_ratio"] > 0.0
     for fig in ("fig13_door_base.png", "fig14_door_ee.png", "fig15_door_scenarios.png"):
         assert (tmp_path / fig).stat().st_size > 10_000

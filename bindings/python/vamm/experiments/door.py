@@ -27,6 +27,10 @@ METRICS = ["peak_mb_error_mm", "rms_mb_error_mm", "peak_ee_force_n", "peak_ee_to
            "min_obstacle_clearance_m", "door_angle_rad", "oscillation_force_pp_n", "oscillation_torque_pp_nm",
            "peak_ee_force_estimated_n", "peak_ee_force_whole_trial_n", "peak_ee_torque_whole_trial_nm",
            "duration_s"]
+# Phase E in the door's own axes (push_decomposition).
+PUSH_METRICS = ["push_force_tangential_n", "push_force_radial_n", "push_force_vertical_n",
+                "push_torque_lever_axis_nm", "push_torque_vertical_nm", "push_estimate_error_lever_axis_nm",
+                "push_estimate_error_vertical_nm", "push_lever_angle_rad"]
 
 
 def layout(cfg, index, rng):
@@ -103,7 +107,7 @@ def trial(spec):
     steps = int(round(dc["duration_limit_s"] / dt))
     names = [("t", 1), ("phase", 1), ("ee_ref", 3), ("ee", 3), ("base_ref", 3), ("base", 3), ("true", 6),
              ("estimated", 6), ("contact", 6), ("grasp", 6), ("door", 1), ("lever", 1), ("clearance", 1),
-             ("stiffness", 6), ("grasp_error", 2)]
+             ("stiffness", 6), ("grasp_error", 2), ("lever_axis", 3)]
     log = {k: np.zeros((steps, n)) for k, n in names}
     log["q"] = np.zeros((steps, 10))  # joint positions, for the replayed video (video.py)
     letters = "-ABCDE"
@@ -154,6 +158,7 @@ def trial(spec):
         log["true"][k], log["estimated"][k] = m.true_wrench, wrench
         log["contact"][k], log["grasp"][k] = m.contact_wrench, m.grasp_wrench
         log["door"][k], log["lever"][k] = sim.door_angle, sim.lever_angle
+        log["lever_axis"][k] = true_door.lever_axis(sim.door_angle)
         log["q"][k] = sim.q
         log["clearance"][k] = sim.base_obstacle_clearance
         log["grasp_error"][k] = sim.grasp_distance, sim.grasp_angle
@@ -171,6 +176,7 @@ def trial(spec):
     log["obstacle_mapped"] = mapped_box
     log["obstacle_size"] = np.array([size])
     log["tare"] = tare
+    log["hinge"] = np.asarray(true_door.hinge_position)
     result_metrics = metrics(log, cfg)
     finished = sequencer.phase == vamm.DoorPhase.DONE
     success = bool(finished and grasped and released
@@ -192,6 +198,35 @@ def oscillation(signal, t, cutoff_hz):
     sos = sp.butter(2, cutoff_hz, btype="highpass", fs=fs, output="sos")
     high = sp.sosfiltfilt(sos, signal, axis=0)
     return float((high.max(axis=0) - high.min(axis=0)).max())
+
+
+def push_decomposition(log):
+    """Phase E in the door's own axes, to tell what the gains set from what the door sets:
+    - the true force at its peak, split into tangential (the door's resistance: closer, damping,
+      friction), radial (the plan's hinge-radius mismatch) and vertical magnitudes, in N;
+    - the mean true torque about the lever axis (the lever's return spring, held pressed) and about the
+      vertical (the plan's turn against the door's), and the estimate's mean error about each, in N m;
+    - the mean lever angle, in rad."""
+    e = log["phase"][:, 0] == 5
+    if not e.any():
+        return {key: float("nan") for key in PUSH_METRICS}
+    force, torque = log["true"][e, :3], log["true"][e, 3:]
+    radial = log["ee"][e, :2] - log["hinge"][:2]
+    radial /= np.linalg.norm(radial, axis=1)[:, None]
+    tangential = np.stack([-radial[:, 1], radial[:, 0]], axis=1)
+    i = int(np.argmax(np.linalg.norm(force, axis=1)))
+    axis = log["lever_axis"][e] / np.linalg.norm(log["lever_axis"][e], axis=1)[:, None]
+    error = log["estimated"][e, 3:] - torque
+    return {
+        "push_force_tangential_n": float(abs(force[i, :2] @ tangential[i])),
+        "push_force_radial_n": float(abs(force[i, :2] @ radial[i])),
+        "push_force_vertical_n": float(abs(force[i, 2])),
+        "push_torque_lever_axis_nm": float(abs((torque * axis).sum(axis=1).mean())),
+        "push_torque_vertical_nm": float(abs(torque[:, 2].mean())),
+        "push_estimate_error_lever_axis_nm": float((error * axis).sum(axis=1).mean()),
+        "push_estimate_error_vertical_nm": float(error[:, 2].mean()),
+        "push_lever_angle_rad": float(log["lever"][e, 0].mean()),
+    }
 
 
 def metrics(log, cfg):
@@ -217,6 +252,7 @@ def metrics(log, cfg):
         "oscillation_torque_pp_nm": oscillation(log["estimated"][de, 3:], t[de], cutoff),
         "duration_s": float(t[-1]),
         "base_travel_m": (log["base"][:, :2].max(axis=0) - log["base"][:, :2].min(axis=0)).tolist(),
+        **push_decomposition(log),
     }
 
 
@@ -236,7 +272,7 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
             common.save_log(out / "logs" / "door", f"{name}_trial{r['trial']}", r["log"])
         block = {"success_rate": float(np.mean([r["success"] for r in mine])), "law": law,
                  "successes": int(sum(r["success"] for r in mine)), "trials": len(mine)}
-        for key in METRICS:
+        for key in METRICS + PUSH_METRICS:
             block[key] = common.mean_std([r["metrics"][key] for r in mine])
         block["base_travel_m"] = np.mean([r["metrics"]["base_travel_m"] for r in mine], axis=0).tolist()
         block["failures"] = [{k: r["metrics"][k] for k in ("grasped", "latch_released", "finished", "final_phase")}
@@ -387,7 +423,8 @@ def table(summary):
                                                for n, _, _ in SCENARIOS) + " |")
     for key, digits in (("peak_mb_error_mm", 2), ("rms_mb_error_mm", 2), ("peak_ee_force_n", 1),
                         ("peak_ee_torque_nm", 2), ("min_obstacle_clearance_m", 3), ("door_angle_rad", 3),
-                        ("oscillation_force_pp_n", 2), ("oscillation_torque_pp_nm", 3)):
+                        ("oscillation_force_pp_n", 2), ("oscillation_torque_pp_nm", 3),
+                        *((key, 2) for key in PUSH_METRICS)):
         cells = []
         for name, _, _ in SCENARIOS:
             cell = common.fmt(summary[name][key], digits)
