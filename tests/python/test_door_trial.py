@@ -65,10 +65,14 @@ def cpp_config(cfg, index, seed, law):
 def as_door_log(result):
     """The C++ log under door.py's keys, so that door.metrics() measures both trials the same way."""
     column = lambda a: np.asarray(a, dtype=float).reshape(-1, 1)  # noqa: E731
+    true_door = vamm.Door()  # the harness's default door, the true one of both trials
     return {"t": column(result["time"]), "phase": column(result["phase"]),
             "base_ref": result["base_reference"], "base": result["q"][:, :3],
             "true": result["true_wrench"], "estimated": result["estimated_wrench"] - result["tare"],
-            "door": column(result["door_angle"]), "clearance": column(result["clearance"])}
+            "door": column(result["door_angle"]), "clearance": column(result["clearance"]),
+            "ee": result["tool_pose"][:, :3], "lever": column(result["lever_angle"]),
+            "lever_axis": np.array([np.ravel(true_door.lever_axis(a)) for a in np.ravel(result["door_angle"])]),
+            "hinge": np.asarray(true_door.hinge_position)}
 
 
 @pytest.fixture(scope="module")
@@ -104,7 +108,7 @@ def test_cpp_and_python_door_trials_agree(trials):
     py_metrics = python["metrics"]
     assert python["success"] and cpp["success"]
     assert abs(cpp_metrics["door_angle_rad"] - py_metrics["door_angle_rad"]) < DOOR_ANGLE_TOLERANCE_RAD
-    for key in ("peak_ee_force_n", "peak_ee_torque_nm"):
+    for key in ("peak_ee_force_n", "peak_ee_torque_nm", "push_force_tangential_n", "push_torque_lever_axis_nm"):
         assert cpp_metrics[key] == pytest.approx(py_metrics[key], rel=PEAK_RELATIVE_TOLERANCE), key
     assert abs(cpp_metrics["duration_s"] - py_metrics["duration_s"]) < DURATION_TOLERANCE_S
     # The same plan: both base paths pass the same waypoints (the same mapped box, the same start).
