@@ -119,7 +119,6 @@ class TaskStack {
     explicit_identity_ = true;
     factors_ = 0;
     projector_current_ = false;
-    orthogonal_projector_ = true;
     contributions_.setZero();
     levels_ = 0;
   }
@@ -160,9 +159,6 @@ class TaskStack {
       explicit_identity_ = false;
     }
     projector_current_ = false;
-    // An undamped level keeps N_k an orthogonal projector: N_{k-1} - A_k^+ A_k removes the row space of
-    // A_k, which lies in the range of N_{k-1}. A damped one does not (A_k^+ A_k is then no projector).
-    orthogonal_projector_ = orthogonal_projector_ && reports_[levels_].damping == Scalar(0);
     ++levels_;
     return Status::Ok;
   }
@@ -202,6 +198,15 @@ class TaskStack {
   template <int Rows_, int MaxRows_>
   using LevelInverse = detail::PlainMatrix<Scalar, Inputs_, Rows_, Inputs_, MaxRows_>;
 
+  // True while no level so far was damped: then N_k is an orthogonal projector (symmetric and
+  // idempotent), because an undamped level's N_{k-1} - A_k^+ A_k removes the row space of A_k, which lies
+  // in the range of N_{k-1}. After a damped level A_k^+ A_k is no projector, and neither is N_k.
+  bool levels_undamped() const noexcept {
+    for (int k = 0; k < levels_; ++k)
+      if (reports_[k].damping != Scalar(0)) return false;
+    return true;
+  }
+
   // One level into A_k (projected) and P_k (projected_pinv), its contribution and its report; the
   // factors and E are left to push(). Nothing else changes on failure.
   template <typename DerivedJ, typename DerivedX, typename DerivedA, typename DerivedP>
@@ -215,7 +220,7 @@ class TaskStack {
     using Residual = detail::PlainMatrix<Scalar, kRows, 1, kMaxRows, 1>;
     project_rows(jacobian, projected);  // A_k = J_k N_{k-1}
     detail::DampingOutcome<Scalar> outcome;
-    if (orthogonal_projector_) {
+    if (levels_undamped()) {
       // N_{k-1} is an orthogonal projector (the identity, or every level above undamped), so
       // A_k^+ = A_k^T (A_k A_k^T + lambda^2 I)^-1 = N_{k-1} J_k^T (...)^-1 already lies in its range and
       // P_k = N_{k-1} A_k^+ = A_k^+: the product is skipped.
@@ -298,7 +303,6 @@ class TaskStack {
   mutable Projector null_projector_;  // E - sum_j P_j A_j, formed on demand
   mutable bool projector_current_ = false;
   bool explicit_identity_ = true;
-  bool orthogonal_projector_ = true;  // N_k symmetric and idempotent: no level so far was damped
   int factors_ = 0;
   FactorPinv factor_pinv_[MaxLevels_];  // P_j, zero columns beyond the level's rows
   FactorTask factor_task_[MaxLevels_];  // A_j, zero rows beyond the level's rows

@@ -215,7 +215,7 @@ def push_decomposition(log):
     radial /= np.linalg.norm(radial, axis=1)[:, None]
     tangential = np.stack([-radial[:, 1], radial[:, 0]], axis=1)
     i = int(np.argmax(np.linalg.norm(force, axis=1)))
-    axis = log["lever_axis"][e] / np.linalg.norm(log["lever_axis"][e], axis=1)[:, None]
+    axis = log["lever_axis"][e]  # unit vectors (Door.lever_axis)
     error = log["estimated"][e, 3:] - torque
     return {
         "push_force_tangential_n": float(abs(force[i, :2] @ tangential[i])),
