@@ -220,6 +220,9 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly("grasped", &Simulation::grasped)
       .def_property_readonly("grasp_distance", &Simulation::grasp_distance)
       .def_property_readonly("grasp_angle", &Simulation::grasp_angle)
+      .def_property_readonly("grasp_rotation", &Simulation::grasp_rotation,
+                             "the tool frame's turn from the grasp frame, a rotation vector in its axes "
+                             "(x closing, y bar, z approach); try_grasp bounds each component")
       .def("try_grasp", &Simulation::try_grasp)
       .def("release_grasp", &Simulation::release_grasp)
       .def("set_auto_grasp", &Simulation::set_auto_grasp, py::arg("enabled"))

@@ -36,8 +36,17 @@
   back within 0.5 deg of closed with the lever released (the bolt snaps in). Softness solref 0.005 1.
   Grasp site "grasp" on the lever bar: tool frame of a gripper holding the bar, tool z pointing into the
   door (local +y), tool x down, fingers closing vertically across the bar.
-  vamm_grasp_tolerance: 0.01 m and 0.0873 rad (5 deg): the grasp weld (wmm_door scenes) engages only
-  when the tool site is that close to this site, holding the relative pose it finds then.
+  vamm_grasp_tolerance: 0.01 m, then 0.349, 0.349 and 0.0873 rad (20, 20 and 5 deg) about the grasp
+  frame's x, y and z axes: the grasp weld (wmm_door scenes) engages only when the tool site is that close
+  to this site and the tool frame's turn from it (a rotation vector in this frame's axes) is within each
+  bound, holding the relative pose it finds then. The bounds follow the parallel gripper's geometry:
+  - about x, the closing axis, the bar merely crosses the flat pads at an angle (a cross grip): the pads
+    clamp it all the same; at 20 deg the bar's line across the 24 mm wide pads moves 12 tan(20 deg) =
+    4.4 mm along them, well within the 10 mm the fingers reach past the bar;
+  - about y, the bar's own axis, a round bar looks the same at any angle; 20 deg keeps the finger tips,
+    1 cm past the bar, well clear of the panel 6 cm behind it;
+  - about z, the approach axis, the bar tilts out of the pads' plane, and closing fingers would have to
+    turn the lever about its own axis to seat it: only a small misalignment (5 deg) is taken.
 
   Collision classes: environment geoms contype 1 conaffinity 1. The frame is static, so MuJoCo checks
   the panel against the walls (its parent filter skips bodies welded to the world): the panel clears them
@@ -49,7 +58,7 @@
   <custom>
     <numeric name="vamm_latch_release" data="0.610865"/>
     <numeric name="vamm_latch_engage" data="0.008727"/>
-    <numeric name="vamm_grasp_tolerance" data="0.01 0.0872665"/>
+    <numeric name="vamm_grasp_tolerance" data="0.01 0.349066 0.349066 0.0872665"/>
   </custom>
 
   <default>

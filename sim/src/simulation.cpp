@@ -218,9 +218,9 @@ void Simulation::bind_elements() {
   lever_body_ = physics_.require_id(mjOBJ_BODY, "lever");
   latch_release_ = numeric(physics_, "vamm_latch_release", 1)[0];
   latch_engage_ = numeric(physics_, "vamm_latch_engage", 1)[0];
-  const std::vector<double> tolerance = numeric(physics_, "vamm_grasp_tolerance", 2);
+  const std::vector<double> tolerance = numeric(physics_, "vamm_grasp_tolerance", 4);
   grasp_tolerance_distance_ = tolerance[0];
-  grasp_tolerance_angle_ = tolerance[1];
+  grasp_tolerance_rotation_ << tolerance[1], tolerance[2], tolerance[3];
   set_grip_closing_time(numeric(physics_, "vamm_grip_closing_time", 1)[0]);
   for (int i = 0; i < 2; ++i) {
     grasp_solref_[i] = m->eq_solref[mjNREF * grasp_eq_ + i];
@@ -630,10 +630,19 @@ double Simulation::grasp_angle() const {
       .angularDistance(quaternion_of(d->site_xmat + 9 * tool_site_));
 }
 
+Vector3 Simulation::grasp_rotation() const {
+  if (!has_door()) return Vector3::Constant(std::numeric_limits<double>::infinity());
+  const mjData* d = physics_.data();
+  const Eigen::Quaterniond grasp = quaternion_of(d->site_xmat + 9 * grasp_site_);
+  const Eigen::AngleAxisd turn(grasp.conjugate() * quaternion_of(d->site_xmat + 9 * tool_site_));
+  return turn.angle() * turn.axis();
+}
+
 bool Simulation::try_grasp() {
   if (!has_door()) return false;
   if (grasped()) return true;
-  if (grasp_distance() > grasp_tolerance_distance_ || grasp_angle() > grasp_tolerance_angle_) return false;
+  if (grasp_distance() > grasp_tolerance_distance_) return false;
+  if ((grasp_rotation().cwiseAbs().array() > grasp_tolerance_rotation_.array()).any()) return false;
   // Hold the relative pose found now (lever in the tool body's frame, MuJoCo's weld relpose), with the
   // anchor at the lever's origin: the constraint starts satisfied, so no force jumps in.
   mjModel* m = physics_.model();

@@ -37,7 +37,9 @@ int dof_of(const Simulation& sim, const char* joint) {
 
 // Arm configuration that puts the tool frame on the lever's grasp frame, by Newton steps on the
 // tool-site Jacobian with the base parked in front of the door.
-vamm::sim::Coordinates grasp_configuration(Simulation& sim) {
+// Arm configuration (base at a fixed place before the handle) whose tool frame is the lever's grasp frame
+// turned by `turn` (a rotation vector in the grasp frame's axes) about the grasp point.
+vamm::sim::Coordinates grasp_configuration(Simulation& sim, const Eigen::Vector3d& turn = Eigen::Vector3d::Zero()) {
   vamm::sim::Coordinates q = Simulation::paper_q0();
   q(0) = 1.38;
   q(1) = 0.025;
@@ -46,8 +48,11 @@ vamm::sim::Coordinates grasp_configuration(Simulation& sim) {
     const mjData* d = sim.physics().data();
     const int site = mj_name2id(sim.physics().model(), mjOBJ_SITE, "grasp");
     const Eigen::Vector3d target = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
-    const Eigen::Matrix3d target_rotation =
+    const Eigen::Matrix3d grasp_rotation =
         Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
+    const Eigen::Matrix3d target_rotation =
+        grasp_rotation * (turn.norm() > 0.0 ? Eigen::AngleAxisd(turn.norm(), turn.normalized()).toRotationMatrix()
+                                            : Eigen::Matrix3d::Identity());
     const vamm::Pose<double> tool = sim.tool_pose();
     Vector6 error;
     error.head<3>() = target - tool.position;
@@ -138,7 +143,7 @@ TEST_CASE("the latch holds the door against a push until the lever passes 35 deg
   CHECK(sim.door_angle() < 0.5 * kDegree);
 }
 
-TEST_CASE("the grasp engages only within 1 cm and 5 degrees of the grasp frame") {
+TEST_CASE("the grasp engages only within 1 cm and 5 degrees about the approach axis of the grasp frame") {
   Simulation sim(door_only(), options());
   const vamm::sim::Coordinates at_handle = grasp_configuration(sim);
   REQUIRE(sim.grasp_distance() < 1e-9);
@@ -166,6 +171,34 @@ TEST_CASE("the grasp engages only within 1 cm and 5 degrees of the grasp frame")
   CHECK(sim.grasped());
   sim.release_grasp();
   CHECK_FALSE(sim.grasped());
+}
+
+TEST_CASE("the grasp takes a cross grip of up to 20 degrees about the closing and the bar axes") {
+  Simulation sim(door_only(), options());
+  struct Case {
+    Eigen::Vector3d turn;
+    bool engages;
+  };
+  const Case cases[] = {
+      {Eigen::Vector3d(15.0, 0.0, 0.0) * kDegree, true},   // the bar crosses the pads
+      {Eigen::Vector3d(-15.0, 0.0, 0.0) * kDegree, true},
+      {Eigen::Vector3d(0.0, 15.0, 0.0) * kDegree, true},   // about the round bar itself
+      {Eigen::Vector3d(12.0, -12.0, 3.0) * kDegree, true},  // 17 deg in all, each within its bound
+      {Eigen::Vector3d(24.0, 0.0, 0.0) * kDegree, false},
+      {Eigen::Vector3d(0.0, -24.0, 0.0) * kDegree, false},
+      {Eigen::Vector3d(10.0, 0.0, 7.0) * kDegree, false},  // 12 deg in all, but 7 about the approach axis
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.turn.transpose() / kDegree);
+    grasp_configuration(sim, c.turn);
+    REQUIRE(sim.grasp_distance() < 1e-9);
+    // The turn reads back in the grasp frame's axes, independently of how the arm reached it.
+    CHECK((sim.grasp_rotation() - c.turn).norm() < 1e-9);
+    CHECK(sim.grasp_angle() == Approx(c.turn.norm()).epsilon(1e-9));
+    CHECK(sim.try_grasp() == c.engages);
+    CHECK(sim.grasped() == c.engages);
+    sim.release_grasp();
+  }
 }
 
 // Largest grasp force within `window` s after engaging on a tool that arrives at 3 cm/s along its z axis

@@ -4,6 +4,7 @@ spring-damper law of the operator)."""
 
 import math
 import pathlib
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
@@ -118,9 +119,22 @@ def test_the_grasp_refuses_out_of_tolerance():
     assert not sim.grasped
 
 
-def test_the_grip_closing_time_comes_from_the_scene_and_is_validated():
-    import xml.etree.ElementTree as ET
+def test_the_grasp_rotation_is_the_grasp_angle_as_a_vector_in_the_grasp_frame():
+    sim = vs.load("door")
+    rng = np.random.default_rng(5)
+    for _ in range(4):
+        q = vs.Simulation.paper_q0()
+        q[3:] += rng.uniform(-0.5, 0.5, 7)
+        sim.reset(q)
+        turn = np.asarray(sim.grasp_rotation)
+        assert turn.shape == (3,)
+        assert np.linalg.norm(turn) == pytest.approx(sim.grasp_angle, abs=1e-12)
+    tolerance = ET.parse(pathlib.Path(vs.models_dir()) / "door.xml").find(
+        ".//numeric[@name='vamm_grasp_tolerance']").get("data").split()
+    assert len(tolerance) == 4  # a distance, then one bound per grasp-frame axis
 
+
+def test_the_grip_closing_time_comes_from_the_scene_and_is_validated():
     grasp_xml = ET.parse(pathlib.Path(vs.models_dir()) / "grasp.xml")
     stated = float(grasp_xml.find(".//numeric[@name='vamm_grip_closing_time']").get("data"))
     sim = vs.load("door")

@@ -197,7 +197,11 @@ class Simulation {
   // Position (m) and angle (rad) of the tool frame from the lever's grasp frame.
   double grasp_distance() const;
   double grasp_angle() const;
-  // Engage the grasp weld if the tool is within tolerance of the grasp frame; returns whether it did.
+  // The tool frame's turn from the grasp frame as a rotation vector (rad) in the grasp frame's axes:
+  // x the fingers' closing axis, y the bar's axis, z the approach axis into the door.
+  Vector3 grasp_rotation() const;
+  // Engage the grasp weld if the tool is within the scene's vamm_grasp_tolerance of the grasp frame
+  // (a distance, then a bound on each component of grasp_rotation()); returns whether it did.
   bool try_grasp();
   void release_grasp();
   bool grasped() const;
@@ -298,7 +302,7 @@ class Simulation {
   double latch_release_ = 0.0;
   double latch_engage_ = 0.0;
   double grasp_tolerance_distance_ = 0.0;
-  double grasp_tolerance_angle_ = 0.0;
+  Vector3 grasp_tolerance_rotation_ = Vector3::Zero();
   double grip_closing_time_ = 0.0;
   double grasp_solref_[2] = {0.0, 0.0};     // the weld's solref time constant, damping ratio at full strength
   double grasp_impedance_[2] = {0.0, 0.0};  // and its solimp d_min, d_max (grasp.xml)
