@@ -149,3 +149,28 @@ def test_same_seed_same_results_whatever_the_executor(tmp_path):
                              progress=False)
     assert pooled["scenario1"] == dask["scenario1"] == serial["scenario1"]
     assert pooled["scenario2"] == dask["scenario2"]
+
+
+def test_the_door_sensing_variants_remove_one_error_source_each():
+    import vamm.sim as vsim
+
+    default = vsim.SimulationOptions()
+    assert door.SENSING[0] == "default"
+    for name in door.SENSING:
+        options = door.sensing_options(name)
+        noise, errors = options.torque_noise, options.model_errors
+        if name == "ideal":
+            assert not np.any(noise.bias_max) and not np.any(noise.noise_std) and noise.delay_cycles == 0
+            assert errors.mass_fraction == 0.0 and errors.com_offset == 0.0
+            continue
+        removed = {"no_torque_bias": "bias", "no_torque_noise": "noise", "no_model_errors": "model"}.get(name)
+        expect_bias = 0.0 if removed == "bias" else 1.0
+        expect_noise = 0.0 if removed == "noise" else 1.0
+        expect_model = 0.0 if removed == "model" else 1.0
+        np.testing.assert_array_equal(noise.bias_max, expect_bias * np.asarray(default.torque_noise.bias_max))
+        np.testing.assert_array_equal(noise.noise_std, expect_noise * np.asarray(default.torque_noise.noise_std))
+        assert noise.delay_cycles == default.torque_noise.delay_cycles
+        assert errors.mass_fraction == expect_model * default.model_errors.mass_fraction
+        assert errors.com_offset == expect_model * default.model_errors.com_offset
+    with pytest.raises(ValueError, match="no_such"):
+        door.sensing_options("no_such")

@@ -52,7 +52,34 @@ def estimated_door_parameters(cfg):
     return p
 
 
+# Sensing variants of the harness (SENSING): the default sensor model, the ideal one, and the default with
+# one of its error sources removed, to attribute the wrench the tool carries to its causes.
+SENSING = ["default", "ideal", "no_torque_bias", "no_torque_noise", "no_model_errors"]
+
+
+def sensing_options(name):
+    """vamm.sim.SimulationOptions of one SENSING variant."""
+    import vamm.sim
+
+    if name not in SENSING:
+        raise ValueError(f"sensing {name!r}: expected one of {SENSING}")
+    if name == "ideal":
+        return vamm.sim.SimulationOptions.ideal()
+    options = vamm.sim.SimulationOptions()
+    noise, errors = options.torque_noise, options.model_errors
+    if name == "no_torque_bias":
+        noise.bias_max = np.zeros(7)
+    if name == "no_torque_noise":
+        noise.noise_std = np.zeros(7)
+    if name == "no_model_errors":
+        errors.mass_fraction, errors.com_offset = 0.0, 0.0
+    options.torque_noise, options.model_errors = noise, errors
+    return options
+
+
 def trial(spec):
+    """One door trial. spec: config, name, index (scenario), law, seed, trial, and optionally sensing
+    (one of SENSING; default "default")."""
     import vamm
     import vamm.sim
 
@@ -66,7 +93,7 @@ def trial(spec):
     scene = vamm.sim.SceneSpec.door_opening()
     scene.obstacles = [vamm.sim.BoxObstacle(x=true_box[0], y=true_box[1], yaw=0.0, length=size, width=size,
                                             height=dc["obstacle_height_m"])]
-    sim = vamm.sim.load(scene, seed=spec["seed"])
+    sim = vamm.sim.load(scene, sensing_options(spec.get("sensing", "default")), seed=spec["seed"])
     sim.reset(vamm.sim.Simulation.paper_q0())
     wmm = common.wmm_model(sim, cfg)
     q = sim.measurement.q
