@@ -37,7 +37,7 @@ py::dict result_to_dict(const DoorTrialResult& result) {
   }
   d["phase"] = trial_log::column(phase);
   d["planned_path"] = trial_log::stack(result.planned_path);
-  d["tare"] = result.tare;
+  d["torque_offset"] = result.torque_offset;
   d["grasped_seen"] = result.grasped;
   d["latch_released"] = result.latch_released;
   d["final_phase"] = result.final_phase;
@@ -107,7 +107,7 @@ void bind_door_trial(py::module_& m) {
       py::arg("simulation"), py::arg("config"),
       "One door trial (Sec. 4.3, phases A-E) all in C++: resets the simulation to config.start, runs\n"
       "until the sequencer ends it or duration_limit passes. Returns run_trial's log as numpy arrays\n"
-      "plus phase (index in '-ABCDE'), planned_path, tare, grasped_seen, latch_released, final_phase,\n"
+      "plus phase (index in '-ABCDE'), planned_path, torque_offset, grasped_seen, latch_released, final_phase,\n"
       "max_door_angle, min_clearance and success (Table 5's criteria).");
 #else
   (void)m;

@@ -45,6 +45,19 @@ void bind_estimation(py::module_& m) {
           py::arg("tau_measured"), py::arg("tau_model"), py::arg("jacobian"), py::arg("dt"),
           "One sample: measured and model joint torques (7,), the tool Jacobian (6, 7) rows [v; w].\n"
           "Returns the Status; on any error the estimate and the filter are left as they were.")
+      .def(
+          "set_torque_offset",
+          [](Estimator& estimator, const Estimator::JointVector& offset) {
+            return estimator.set_torque_offset(offset);
+          },
+          py::arg("offset"),
+          "Joint torque offset (7,) subtracted from every residual tau_model - tau_measured: the\n"
+          "joint-space tare, typically the mean of `residual` at rest, nothing touching the tool.\n"
+          "reset() keeps it; the estimate moves with it at once.\n"
+          "Returns the Status; NON_FINITE_INPUT leaves the offset as it was.")
+      .def_property_readonly("torque_offset", &Estimator::torque_offset, "The joint torque offset (7,).")
+      .def_property_readonly("residual", &Estimator::residual,
+                             "tau_model - tau_measured of the last update, before the offset is removed.")
       .def_property_readonly("wrench", &Estimator::wrench, "Filtered estimate [f; tau].")
       .def_property_readonly("raw_wrench", &Estimator::raw_wrench, "The estimate before the filter.")
       .def_property_readonly("sigma_min", &Estimator::sigma_min, "Smallest singular value of J, last update.")

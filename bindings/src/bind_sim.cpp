@@ -51,10 +51,12 @@ void bind_options(py::module_& m) {
       .def_readwrite("mass_fraction", &ModelErrors::mass_fraction, "Masses scaled by U[1 - f, 1 + f].")
       .def_readwrite("com_offset", &ModelErrors::com_offset, "Centres of mass moved by up to this (m).");
 
-  py::class_<TorqueSensorNoise>(m, "TorqueSensorNoise", "Joint torques as read: + bias + noise, delayed.")
+  py::class_<TorqueSensorNoise>(m, "TorqueSensorNoise", "Joint torques read: scaled, + bias + noise, delayed.")
       .def(py::init<>())
       .def_readwrite("noise_std", &TorqueSensorNoise::noise_std, "White noise per joint (N m).")
       .def_readwrite("bias_max", &TorqueSensorNoise::bias_max, "Bias drawn per trial in [-b, b] (N m).")
+      .def_readwrite("scale_error_max", &TorqueSensorNoise::scale_error_max,
+                     "Sensitivity error drawn per trial and joint in [-s, s], a fraction of the reading.")
       .def_readwrite("delay_cycles", &TorqueSensorNoise::delay_cycles, "Delay in control cycles.");
 
   py::enum_<AccelerationSource>(m, "AccelerationSource")
@@ -178,6 +180,10 @@ void bind_simulation(py::module_& m) {
       .def("reset", py::overload_cast<const Coordinates&>(&Simulation::reset), py::arg("q"))
       .def("reset_keyframe", &Simulation::reset_keyframe, py::arg("name"))
       .def("randomize", &Simulation::randomize, py::arg("seed"))
+      .def("set_torque_offset", &Simulation::set_torque_offset, py::arg("offset"),
+           "Joint-space tare of the wrench estimate (7,), typically the mean of tau_model - tau_sensor\n"
+           "at rest with nothing touching the tool. NaN/Inf: Status.NonFiniteInput, offset kept.")
+      .def_property_readonly("torque_offset", &Simulation::torque_offset)
       .def("set_base_rates", &Simulation::set_base_rates, py::arg("rates"),
            "Base servo targets [x', y', theta'] (world). NaN/Inf: returns Status.NonFiniteInput, target zero.")
       .def("set_arm_velocities", &Simulation::set_arm_velocities, py::arg("velocities"),

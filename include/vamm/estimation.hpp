@@ -5,6 +5,11 @@
 //   tau_measured: the joint torques the drives deliver to the links (joint torque sensors);
 //   tau_model:    the robot's model torques for the observed motion, M(q) q'' + C(q, q') q' + g(q);
 //   J:            geometric Jacobian 6 x n at the tool point, world axes, rows [v; w].
+// Taring: a joint torque sensor's zero offset is a constant per joint, so it is removed in joint space,
+// from the residual tau_model - tau_measured, before the mapping (set_torque_offset, typically the mean
+// residual() over a short rest with nothing touching the tool). Subtracting a wrench measured at one
+// pose instead leaves (J^T)^+(q) b - (J^T)^+(q_tare) b of the offsets b at every other pose, and
+// (J^T)^+ grows large near singularities.
 // The sign makes f_ext the wrench the environment exerts on the robot (DESIGN.md): a push on the tool
 // along +x gives f_ext(0) > 0. The tool's weight is removed because the model torques include the tool.
 // Fixed size, noexcept and allocation-free: fit for the 1 kHz loop.
@@ -24,7 +29,11 @@ struct WrenchEstimatorConfig {
   using Scalar = Scalar_;
   // Adaptive damping (Maciejewski and Klein): lambda = 0 while the smallest singular value of J is at or
   // above damping_threshold, then lambda^2 = (1 - (sigma_min / threshold)^2) max_damping^2.
-  Scalar damping_threshold = Scalar(0.04);
+  // A joint-torque error d tau reaches the estimate amplified by sigma / (sigma^2 + lambda^2), 1 / sigma
+  // undamped. The 0.1 threshold caps that gain at 13.6 (near sigma_min = 0.044); a 0.04 threshold let it
+  // reach 25. A Gen3 turning its wrist towards q6 = 0 while it opens a door passes sigma_min 0.06, where
+  // 2 % sensitivity errors of the shoulder's torques would read as newton-metres at the tool.
+  Scalar damping_threshold = Scalar(0.1);
   Scalar max_damping = Scalar(0.04);
   // First-order low-pass on the wrench; 0 disables it. 20 Hz keeps the phase lag at the admittance
   // loop's few-hertz band small (under 10 degrees at 3 Hz) while attenuating torque-sensor noise.
@@ -62,10 +71,37 @@ class WrenchEstimator {
   Validation validate() const noexcept { return validation_; }
   const Config& config() const noexcept { return config_; }
 
+  // The joint torque offset subtracted from every residual; reset() keeps it: it is calibration, not
+  // filter state. The estimate (raw and filtered) moves with it at once, by the change mapped at the last
+  // update's Jacobian: exact for a tare taken at rest, so no filter transient follows it. NonFiniteInput
+  // leaves the offset as it was.
+  template <typename DerivedOffset>
+  Status set_torque_offset(const Eigen::MatrixBase<DerivedOffset>& offset) noexcept {
+    if (!offset.allFinite()) return Status::NonFiniteInput;
+    const JointVector change = offset - offset_;
+    if (filter_started_) {
+      const detail::Cholesky<Eigen::Matrix<Scalar, 6, 6>> factor(
+          jacobian_.lazyProduct(jacobian_.transpose()) +
+          damping_ * damping_ * Eigen::Matrix<Scalar, 6, 6>::Identity());
+      if (!factor.ok()) return Status::NumericalFailure;
+      const Wrench shift = factor.solve(jacobian_.lazyProduct(change));
+      raw_ -= shift;
+      filtered_ -= shift;
+    }
+    offset_ = offset;
+    return Status::Ok;
+  }
+  const JointVector& torque_offset() const noexcept { return offset_; }
+  // tau_model - tau_measured of the last accepted update, before the offset is removed: its mean at rest
+  // with nothing touching the tool is the offset to set.
+  const JointVector& residual() const noexcept { return residual_; }
+
   // Forget the filter state; the next update starts the filter at its own raw estimate.
   void reset() noexcept {
     raw_.setZero();
     filtered_.setZero();
+    residual_.setZero();
+    jacobian_.setZero();
     filter_started_ = false;
     sigma_min_ = Scalar(0);
     damping_ = Scalar(0);
@@ -82,7 +118,8 @@ class WrenchEstimator {
     if (!tau_measured.allFinite() || !tau_model.allFinite() || !jacobian.allFinite())
       return Status::NonFiniteInput;
 
-    const JointVector tau_external = tau_model - tau_measured;
+    const JointVector residual = tau_model - tau_measured;
+    const JointVector tau_external = residual - offset_;
     const Jacobian j = jacobian;
     const Eigen::Matrix<Scalar, 6, 6> gram = j.lazyProduct(j.transpose());
 
@@ -98,6 +135,8 @@ class WrenchEstimator {
     if (!raw.allFinite()) return Status::NumericalFailure;
 
     raw_ = raw;
+    residual_ = residual;
+    jacobian_ = j;
     filtered_ = filter_started_ ? Wrench(filtered_ + smoothing(dt) * (raw - filtered_)) : raw;
     filter_started_ = true;
     sigma_min_ = sigma_min;
@@ -156,6 +195,9 @@ class WrenchEstimator {
 
   Config config_;
   Validation validation_;
+  JointVector offset_ = JointVector::Zero();
+  JointVector residual_;
+  Jacobian jacobian_;  // of the last accepted update, to carry an offset change into the estimate
   Wrench raw_;
   Wrench filtered_;
   bool filter_started_ = false;

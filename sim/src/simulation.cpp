@@ -115,6 +115,7 @@ SimulationOptions SimulationOptions::ideal() {
   options.model_errors = ModelErrors{0.0, 0.0};
   options.torque_noise.noise_std.setZero();
   options.torque_noise.bias_max.setZero();
+  options.torque_noise.scale_error_max = 0.0;
   options.torque_noise.delay_cycles = 0;
   options.acceleration = AccelerationSource::Simulator;
   options.estimator.cutoff_hz = 0.0;
@@ -153,6 +154,10 @@ Simulation::Simulation(Physics physics, const SimulationOptions& options, const 
     throw SimulationError(
         "'" + physics_.source() + "': control_period = " + std::to_string(options_.control_period) +
         " s must be a whole multiple of the model's timestep " + std::to_string(physics_.timestep()) + " s");
+  const double scale_error = options_.torque_noise.scale_error_max;
+  if (!std::isfinite(scale_error) || scale_error < 0.0 || scale_error >= 1.0)
+    throw SimulationError("'" + physics_.source() + "': torque_noise.scale_error_max = " +
+                          std::to_string(scale_error) + " must be finite and in [0, 1)");
   if (options_.torque_noise.delay_cycles < 0)
     throw SimulationError("'" + physics_.source() + "': torque_noise.delay_cycles = " +
                           std::to_string(options_.torque_noise.delay_cycles) + " must be >= 0");
@@ -263,6 +268,9 @@ void Simulation::randomize(std::uint64_t seed) {
   robot_model_->randomize(options_.model_errors, random_);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int i = 0; i < kArmJoints; ++i) torque_bias_(i) = options_.torque_noise.bias_max(i) * unit(random_);
+  for (int i = 0; i < kArmJoints; ++i)
+    torque_scale_(i) = 1.0 + options_.torque_noise.scale_error_max * unit(random_);
+  estimator_.set_torque_offset(ArmVector::Zero());
 }
 
 void Simulation::reset() { reset(paper_q0()); }
@@ -417,7 +425,7 @@ void Simulation::measure() {
   }
 
   std::normal_distribution<double> gaussian(0.0, 1.0);
-  ArmVector read = measurement_.tau_true + torque_bias_;
+  ArmVector read = torque_scale_.cwiseProduct(measurement_.tau_true) + torque_bias_;
   for (int i = 0; i < kArmJoints; ++i) read(i) += options_.torque_noise.noise_std(i) * gaussian(random_);
   torque_history_[history_next_] = read;
   history_next_ = (history_next_ + 1) % torque_history_.size();

@@ -3,6 +3,7 @@
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <catch2/catch.hpp>
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
@@ -159,6 +160,63 @@ TEST_CASE("non-finite input or a bad time step leaves the estimate untouched") {
   CHECK(estimator.update(tau, tau, j, std::numeric_limits<double>::quiet_NaN()) ==
         vamm::Status::InvalidTimeStep);
   CHECK(estimator.wrench() == before);
+}
+
+TEST_CASE("a joint torque offset tared at one pose is removed at every other pose") {
+  // Sensors reading each joint b_j high: tau_measured = tau_true + b. At rest with nothing touching the
+  // tool the residual is -b; once that is the offset, J^T f = tau_model - tau_true holds at any pose.
+  JointVector bias;
+  bias << 0.2, -0.15, 0.1, -0.2, 0.02, -0.01, 0.015;
+  const JointVector tau_model = JointVector::Random() * 10.0;
+  Estimator estimator(unfiltered());
+  const Jacobian at_rest = well_conditioned_jacobian();
+  REQUIRE(estimator.update(tau_model + bias, tau_model, at_rest, 0.001) == vamm::Status::Ok);
+  CHECK((estimator.residual() + bias).norm() < 1e-12);
+  REQUIRE(estimator.set_torque_offset(estimator.residual()) == vamm::Status::Ok);
+  estimator.reset();  // the offset is calibration: the filter's reset keeps it
+  CHECK((estimator.torque_offset() + bias).norm() < 1e-12);
+
+  Wrench tared_in_wrench_space_error = Wrench::Zero();
+  for (int pose = 0; pose < 5; ++pose) {
+    const Jacobian j = well_conditioned_jacobian();
+    Wrench applied;
+    applied << 4.0 * pose, -3.5, 7.25, 0.4, -0.15 * pose, 0.9;
+    const JointVector tau_true = tau_model - j.transpose() * applied;
+    REQUIRE(estimator.update(tau_true + bias, tau_model, j, 0.001) == vamm::Status::Ok);
+    CHECK((estimator.wrench() - applied).norm() < 1e-10);
+    CHECK((estimator.residual() - (tau_model - tau_true - bias)).norm() < 1e-12);
+    // What a wrench tared at the rest pose would read instead: off by (J^T)^+ b at the two poses.
+    const Wrench at_pose = (j * j.transpose()).ldlt().solve(j * (-bias));
+    const Wrench at_tare = (at_rest * at_rest.transpose()).ldlt().solve(at_rest * (-bias));
+    tared_in_wrench_space_error = tared_in_wrench_space_error.cwiseMax((at_pose - at_tare).cwiseAbs());
+  }
+  CHECK(tared_in_wrench_space_error.maxCoeff() > 1e-3);  // the alternative the offset avoids is not exact
+
+  const JointVector before = estimator.torque_offset();
+  JointVector bad = bias;
+  bad(2) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(estimator.set_torque_offset(bad) == vamm::Status::NonFiniteInput);
+  CHECK(estimator.torque_offset() == before);
+}
+
+TEST_CASE("a tare at rest moves the filtered estimate at once, with no transient") {
+  JointVector bias;
+  bias << -0.2, 0.18, 0.05, 0.2, -0.02, 0.01, 0.02;
+  const JointVector tau_model = JointVector::Random() * 10.0;
+  const Jacobian j = well_conditioned_jacobian();
+  Estimator estimator;  // 20 Hz low-pass
+  for (int k = 0; k < 200; ++k)
+    REQUIRE(estimator.update(tau_model + bias, tau_model, j, 0.001) == vamm::Status::Ok);
+  REQUIRE(estimator.wrench().norm() > 0.05);  // the offsets read as a wrench
+  REQUIRE(estimator.set_torque_offset(estimator.residual()) == vamm::Status::Ok);
+  CHECK(estimator.wrench().norm() < 1e-12);
+  CHECK(estimator.raw_wrench().norm() < 1e-12);
+  // A push after the tare reads from zero along the exact first-order response.
+  Wrench push;
+  push << 3.0, 0.0, -2.0, 0.0, 0.1, 0.0;
+  const double alpha = 1.0 - std::exp(-2.0 * double(EIGEN_PI) * 20.0 * 0.001);
+  REQUIRE(estimator.update(tau_model + bias - j.transpose() * push, tau_model, j, 0.001) == vamm::Status::Ok);
+  CHECK((estimator.wrench() - alpha * push).norm() < 1e-10);
 }
 
 TEST_CASE("an invalid configuration is rejected at construction, naming the field") {

@@ -39,7 +39,8 @@ int dof_of(const Simulation& sim, const char* joint) {
 // tool-site Jacobian with the base parked in front of the door.
 // Arm configuration (base at a fixed place before the handle) whose tool frame is the lever's grasp frame
 // turned by `turn` (a rotation vector in the grasp frame's axes) about the grasp point.
-vamm::sim::Coordinates grasp_configuration(Simulation& sim, const Eigen::Vector3d& turn = Eigen::Vector3d::Zero()) {
+vamm::sim::Coordinates grasp_configuration(Simulation& sim,
+                                           const Eigen::Vector3d& turn = Eigen::Vector3d::Zero()) {
   vamm::sim::Coordinates q = Simulation::paper_q0();
   q(0) = 1.38;
   q(1) = 0.025;
@@ -51,8 +52,9 @@ vamm::sim::Coordinates grasp_configuration(Simulation& sim, const Eigen::Vector3
     const Eigen::Matrix3d grasp_rotation =
         Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
     const Eigen::Matrix3d target_rotation =
-        grasp_rotation * (turn.norm() > 0.0 ? Eigen::AngleAxisd(turn.norm(), turn.normalized()).toRotationMatrix()
-                                            : Eigen::Matrix3d::Identity());
+        grasp_rotation * (turn.norm() > 0.0
+                              ? Eigen::AngleAxisd(turn.norm(), turn.normalized()).toRotationMatrix()
+                              : Eigen::Matrix3d::Identity());
     const vamm::Pose<double> tool = sim.tool_pose();
     Vector6 error;
     error.head<3>() = target - tool.position;
@@ -180,9 +182,9 @@ TEST_CASE("the grasp takes a cross grip of up to 20 degrees about the closing an
     bool engages;
   };
   const Case cases[] = {
-      {Eigen::Vector3d(15.0, 0.0, 0.0) * kDegree, true},   // the bar crosses the pads
+      {Eigen::Vector3d(15.0, 0.0, 0.0) * kDegree, true},  // the bar crosses the pads
       {Eigen::Vector3d(-15.0, 0.0, 0.0) * kDegree, true},
-      {Eigen::Vector3d(0.0, 15.0, 0.0) * kDegree, true},   // about the round bar itself
+      {Eigen::Vector3d(0.0, 15.0, 0.0) * kDegree, true},    // about the round bar itself
       {Eigen::Vector3d(12.0, -12.0, 3.0) * kDegree, true},  // 17 deg in all, each within its bound
       {Eigen::Vector3d(24.0, 0.0, 0.0) * kDegree, false},
       {Eigen::Vector3d(0.0, -24.0, 0.0) * kDegree, false},

@@ -153,7 +153,11 @@ TEST_CASE("with the default model errors and sensor noise the error is of the or
     options.seed = seed;
     Simulation sim(vamm::sim::SceneSpec::hand_guiding(), with_models(options));
     const vamm::sim::ArmVector start = sim.arm_positions();
+    vamm::sim::ArmVector residual_sum = vamm::sim::ArmVector::Zero();
     for (int k = 0; k < 3000; ++k) {
+      // Tared in joint space over 0.1-0.3 s, before the push (joint 1 already turning slowly).
+      if (k >= 100 && k < 300) residual_sum += sim.measurement().tau_model - sim.measurement().tau_sensor;
+      if (k == 300) REQUIRE(sim.set_torque_offset(residual_sum / 200.0) == vamm::Status::Ok);
       // A push that comes and goes, as an operator's.
       const double t = k * 0.001;
       sim.apply_tool_wrench(test_wrench() * std::max(0.0, std::sin(double(EIGEN_PI) * (t - 0.5) / 2.0)));
@@ -178,11 +182,12 @@ TEST_CASE("with the default model errors and sensor noise the error is of the or
     std::printf("axis %c: force RMS %.2f N max %.2f N, torque RMS %.3f N m max %.3f N m\n", "xyz"[i],
                 force_rms[i], force_max[i], torque_rms[i], torque_max[i]);
     // Not better than a real sensor could be (the errors are exercised), forces not worse than Table 3;
-    // torques up to ten times Table 3 (the offsets of joints 2, 4, 6 alias into a torque about y at q0).
+    // torques up to a few times Table 3 (at q0 joints 2, 4 and 6 turn about the world y axis, so their
+    // noise and sensitivity errors alias into a torque about y).
     CHECK(force_rms[i] > 0.1);
     CHECK(force_rms[i] < 2.0);
     CHECK(force_max[i] < 5.5);
-    CHECK(torque_rms[i] < 0.35);
-    CHECK(torque_max[i] < 1.0);
+    CHECK(torque_rms[i] < 0.1);
+    CHECK(torque_max[i] < 0.4);
   }
 }

@@ -63,12 +63,18 @@ def cpp_config(cfg, index, seed, law):
 
 
 def as_door_log(result):
-    """The C++ log under door.py's keys, so that door.metrics() measures both trials the same way."""
+    """The C++ log under door.py's keys, so that door.metrics() measures both trials the same way.
+    A C++ row holds the state after cycle k's step and cycle k's phase; a door.py row holds the state
+    cycle k decides on and its phase. The state after step k is what cycle k + 1 decides on, so each
+    C++ row takes the next cycle's phase, the last one none (index 0: the trial ended on that state):
+    phase-wise means then cover the same states in both."""
     column = lambda a: np.asarray(a, dtype=float).reshape(-1, 1)  # noqa: E731
     true_door = vamm.Door()  # the harness's default door, the true one of both trials
-    return {"t": column(result["time"]), "phase": column(result["phase"]),
+    phase = np.asarray(result["phase"], dtype=float)
+    phase = np.append(phase[1:], 0.0)
+    return {"t": column(result["time"]), "phase": column(phase),
             "base_ref": result["base_reference"], "base": result["q"][:, :3],
-            "true": result["true_wrench"], "estimated": result["estimated_wrench"] - result["tare"],
+            "true": result["true_wrench"], "estimated": result["estimated_wrench"],
             "door": column(result["door_angle"]), "clearance": column(result["clearance"]),
             "ee": result["tool_pose"][:, :3], "lever": column(result["lever_angle"]),
             "lever_axis": np.array([np.ravel(true_door.lever_axis(a)) for a in np.ravel(result["door_angle"])]),
@@ -113,8 +119,9 @@ def test_cpp_and_python_door_trials_agree(trials):
     assert abs(cpp_metrics["duration_s"] - py_metrics["duration_s"]) < DURATION_TOLERANCE_S
     # The same plan: both base paths pass the same waypoints (the same mapped box, the same start).
     np.testing.assert_allclose(cpp["planned_path"], python["log"]["planned_path"], atol=1e-12)
-    # And the same tare: the mean estimate over the same 0.15 s at rest, the same noise stream.
-    np.testing.assert_allclose(cpp["tare"], python["log"]["tare"], atol=1e-9)
+    # And the same tare: the mean residual over the same 0.15 s at rest, the same noise stream.
+    np.testing.assert_allclose(cpp["torque_offset"], python["log"]["torque_offset"], atol=1e-9)
+    assert np.abs(cpp["torque_offset"]).max() > 0.01  # the sensors' offsets were there to tare
 
 
 def test_a_bad_door_trial_configuration_is_refused_naming_the_field():

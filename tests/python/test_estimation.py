@@ -36,6 +36,28 @@ def test_recovers_a_wrench_pushed_through_the_transposed_jacobian():
     assert estimator.sigma_min == pytest.approx(np.linalg.svd(j, compute_uv=False).min(), rel=1e-6)
 
 
+def test_a_joint_torque_offset_tared_at_rest_is_removed_at_other_poses():
+    rng = np.random.default_rng(11)
+    bias = np.array([0.2, -0.15, 0.1, -0.2, 0.02, -0.01, 0.015])  # sensors reading high by this
+    tau_model = rng.normal(size=7) * 10.0
+    estimator = vamm.WrenchEstimator(unfiltered())
+    assert estimator.update(tau_model + bias, tau_model, well_conditioned_jacobian(rng), 0.001) == vamm.Status.OK
+    np.testing.assert_allclose(estimator.residual, -bias, atol=1e-12)
+    assert estimator.set_torque_offset(estimator.residual) == vamm.Status.OK
+    estimator.reset()
+    np.testing.assert_allclose(estimator.torque_offset, -bias, atol=1e-12)
+    for _ in range(3):
+        j = well_conditioned_jacobian(rng)
+        f = rng.normal(size=6) * np.array([5, 5, 5, 0.5, 0.5, 0.5])
+        tau_true = tau_model - j.T @ f
+        assert estimator.update(tau_true + bias, tau_model, j, 0.001) == vamm.Status.OK
+        np.testing.assert_allclose(estimator.wrench, f, atol=1e-10)
+    bad = bias.copy()
+    bad[1] = math.nan
+    assert estimator.set_torque_offset(bad) == vamm.Status.NON_FINITE_INPUT
+    np.testing.assert_allclose(estimator.torque_offset, -bias, atol=1e-12)
+
+
 def test_the_filter_is_the_exact_first_order_discretization():
     rng = np.random.default_rng(4)
     j = well_conditioned_jacobian(rng)

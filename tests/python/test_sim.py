@@ -134,6 +134,43 @@ def test_the_grasp_rotation_is_the_grasp_angle_as_a_vector_in_the_grasp_frame():
     assert len(tolerance) == 4  # a distance, then one bound per grasp-frame axis
 
 
+def test_a_joint_space_tare_at_rest_zeroes_the_estimate_and_a_new_draw_clears_it():
+    options = vs.SimulationOptions()
+    noise = options.torque_noise
+    noise.noise_std = np.zeros(7)  # the offsets alone, so that zero is exact
+    noise.scale_error_max = 0.0
+    options.torque_noise = noise
+    sim = vs.load("hand_guiding", options, seed=4)
+    sim.reset(vs.Simulation.paper_q0())
+    residuals = []
+    for _ in range(200):
+        sim.step()
+        m = sim.measurement
+        residuals.append(np.asarray(m.tau_model) - np.asarray(m.tau_sensor))
+    untared = np.asarray(sim.measurement.estimated_wrench)
+    assert np.abs(untared).max() > 0.05  # the drawn offsets read as a wrench
+    offset = np.mean(residuals[100:], axis=0)
+    assert sim.set_torque_offset(offset) == vamm.Status.OK
+    np.testing.assert_allclose(sim.torque_offset, offset)
+    for _ in range(5):
+        sim.step()
+    # At rest only the model's (mass and centre-of-mass) errors remain, and they do not change.
+    assert np.abs(np.asarray(sim.measurement.estimated_wrench)).max() < 1e-3 * np.abs(untared).max() + 1e-6
+    assert sim.set_torque_offset(np.full(7, math.nan)) == vamm.Status.NON_FINITE_INPUT
+    np.testing.assert_allclose(sim.torque_offset, offset)
+    sim.randomize(5)
+    assert not np.any(sim.torque_offset)
+
+
+def test_a_bad_sensitivity_error_names_the_field():
+    options = vs.SimulationOptions()
+    noise = options.torque_noise
+    noise.scale_error_max = 1.5
+    options.torque_noise = noise
+    with pytest.raises(vs.SimulationError, match="scale_error_max = 1.5"):
+        vs.load("door", options)
+
+
 def test_the_grip_closing_time_comes_from_the_scene_and_is_validated():
     grasp_xml = ET.parse(pathlib.Path(vs.models_dir()) / "grasp.xml")
     stated = float(grasp_xml.find(".//numeric[@name='vamm_grip_closing_time']").get("data"))

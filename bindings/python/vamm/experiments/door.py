@@ -127,7 +127,7 @@ def trial(spec):
     offset = observed - planned_door.grasp_position(0.0, 0.0)
     approach_duration = sequencer.nominal_duration(vamm.DoorPhase.APPROACH)
     insert_duration = trajectory.insert_duration
-    tare_samples, tare = [], np.zeros(6)
+    tare_samples, torque_offset = [], np.zeros(7)
     path_waypoints = np.asarray(sequencer.base_path.waypoints)
 
     dt = sim.control_period
@@ -164,16 +164,20 @@ def trial(spec):
         twist[:3] += rate * offset
         base_ref, base_rate = np.asarray(sequencer.base_pose), np.asarray(sequencer.base_rate)
         rows = dc["base_rows"]
-        # The joint-torque estimate carries a configuration-dependent bias (up to ~1 N m about the tool
-        # axis with the arm reaching for the handle) that would turn the tool by several degrees
-        # through the orientation admittance. Like a robot taring its force sensing before contact, the
-        # estimate is zeroed over the last 0.15 s at rest at the pre-grasp pose, nothing touching the tool.
+        # The joint torque sensors' offsets would read as a wrench (up to ~1 N m about the tool axis
+        # with the arm reaching for the handle) that turns the tool by several degrees through the
+        # orientation admittance. Like a robot taring its force sensing before contact, the mean residual
+        # tau_model - tau_sensor over the last 0.15 s at rest at the pre-grasp pose, nothing touching the
+        # tool, becomes the estimator's joint torque offset (from the next measurement on). Taring in
+        # joint space removes the offsets at every later pose; a wrench tared at this pose would not.
         tare_from = None if approach_start is None else approach_start + approach_duration - insert_duration - 0.15
         if tare_from is not None and len(tare_samples) < 150 and sequencer.time >= tare_from:
-            tare_samples.append(np.asarray(m.estimated_wrench))
+            tare_samples.append(np.asarray(m.tau_model) - np.asarray(m.tau_sensor))
             if len(tare_samples) == 150:
-                tare = np.mean(tare_samples, axis=0)
-        wrench = np.asarray(m.estimated_wrench) - tare
+                torque_offset = np.mean(tare_samples, axis=0)
+                if sim.set_torque_offset(torque_offset) != vamm.Status.OK:
+                    raise RuntimeError(f"door {spec['name']}: the tare is not finite")
+        wrench = np.asarray(m.estimated_wrench)
         status = controller.step(m.q, wrench, ee_ref, sequencer.ee_orientation, twist,
                                  base_ref[rows], base_rate[rows], dt)
         if status != vamm.Status.OK:
@@ -202,7 +206,7 @@ def trial(spec):
     log["obstacle_true"] = true_box
     log["obstacle_mapped"] = mapped_box
     log["obstacle_size"] = np.array([size])
-    log["tare"] = tare
+    log["torque_offset"] = torque_offset
     log["hinge"] = np.asarray(true_door.hinge_position)
     result_metrics = metrics(log, cfg)
     finished = sequencer.phase == vamm.DoorPhase.DONE

@@ -1,11 +1,12 @@
 """Table 3 and Figs. 7-8 in the simulator: the wrench estimated from the joint torques against the
 wrist force/torque sensor while an operator pushes and twists the tool and the admittance (Table 2,
 zero desired wrench and a fixed reference) lets it yield. The harness's default sensor model applies:
-joint-torque bias, noise and a one-cycle delay, and the robot's own model off by 5 % in mass and 5 mm
-in centre of mass. The estimate is tared at rest before the hand takes the tool (config
-"tare_window_s"). Beside the estimator's error, the error that the injected torque-sensor errors alone map
-to at the tool, (J^T)^+ (tau_sensor - tau_true), tared over the same window, shows what the estimator adds
-to them; the untared estimate's errors are reported too."""
+joint-torque offsets, sensitivity errors, noise and a one-cycle delay, and the robot's own model off by
+5 % in mass and 5 mm in centre of mass. The estimate is tared in joint space at rest before the hand takes
+the tool (config "tare_window_s"): the mean residual tau_model - tau_sensor over the window becomes the
+estimator's torque offset. Beside the estimator's error, the error that the injected torque-sensor errors
+alone map to at the tool, (J^T)^+ (tau_sensor - tau_true), tared the same way, shows what the estimator
+adds to them; the untared estimate's errors are reported too."""
 
 import numpy as np
 
@@ -64,22 +65,25 @@ def trial(spec):
             ("estimated_raw", 6), ("tau_error", 7), ("jacobian", 42)]}
     zero_twist = np.zeros(6)
     tare_from, tare_until = ec["tare_window_s"]
-    tare_sum, tare_count, tare = np.zeros(6), 0, None
+    tare_sum, tare_count, torque_offset = np.zeros(7), 0, None
     grab_p = grab_q = None
     for k in range(steps):
         t = sim.time
         position, orientation = sim.tool_pose
         twist = sim.tool_twist
         m = sim.measurement
-        if tare is None and t >= tare_until:
-            # The tare is complete; the hand takes the tool where it is now.
-            tare = tare_sum / max(tare_count, 1)
+        if torque_offset is None and t >= tare_until:
+            # The tare is complete (the estimator subtracts it from the next measurement on); the hand
+            # takes the tool where it is now.
+            torque_offset = tare_sum / max(tare_count, 1)
+            if sim.set_torque_offset(torque_offset) != vamm.Status.OK:
+                raise RuntimeError("estimation: the tare is not finite")
             grab_p, grab_q = np.asarray(position).copy(), np.asarray(orientation).copy()
-        elif tare is None and t >= tare_from:
-            tare_sum += np.asarray(m.estimated_wrench)
+        elif torque_offset is None and t >= tare_from:
+            tare_sum += np.asarray(m.tau_model) - np.asarray(m.tau_sensor)
             tare_count += 1
         wrench = np.zeros(6)
-        if tare is not None:
+        if torque_offset is not None:
             offset, rate = anchor_offset(pushes, t)
             anchor_q = common.quat_mul(common.quat_from_axis_angle([1, 0, 0], 0.0) if not offset[3:].any()
                                        else common.quat_from_axis_angle(offset[3:], np.linalg.norm(offset[3:])),
@@ -89,13 +93,18 @@ def trial(spec):
                           + grip["dr"] * (rate[3:] - twist[3:]))
         sim.apply_tool_wrench(wrench)
         # Until the tare is known the robot holds still on zero wrench, as before any contact.
-        estimate = np.asarray(m.estimated_wrench) - tare if tare is not None else np.zeros(6)
+        estimate = np.asarray(m.estimated_wrench) if torque_offset is not None else np.zeros(6)
         status = controller.step(m.q, estimate, p0, quat0, zero_twist, b0, np.zeros(2), dt)
         if status != vamm.Status.OK:
             raise RuntimeError(f"estimation: controller {status} at t = {t:.3f} s")
         log["t"][k] = m.time
         log["sensor"][k], log["true"][k] = m.sensor_wrench, m.true_wrench
-        log["estimated"][k], log["estimated_untared"][k] = estimate, m.estimated_wrench
+        # What the estimate would read without the tare: the offset mapped back at this pose.
+        untared = np.asarray(m.estimated_wrench)
+        if torque_offset is not None:
+            jacobian = np.asarray(m.jacobian)
+            untared = untared + np.linalg.solve(jacobian @ jacobian.T, jacobian @ torque_offset)
+        log["estimated"][k], log["estimated_untared"][k] = estimate, untared
         log["estimated_raw"][k] = m.estimated_raw
         log["tau_error"][k] = np.asarray(m.tau_sensor) - np.asarray(m.tau_true)
         log["jacobian"][k] = np.ravel(m.jacobian)
@@ -113,22 +122,21 @@ def errors(estimate, reference, prefix=""):
 
 
 def metrics(log, tare_window):
-    """Errors from the tare's end on (the hand takes the tool there). The raw (unfiltered) estimate and
-    the injected sensor error are tared over the same window as the estimate, for a like comparison."""
+    """Errors from the tare's end on (the hand takes the tool there). The injected sensor error is tared
+    in joint space over the same window as the estimate, for a like comparison; the raw (unfiltered)
+    estimate carries the estimator's own tare."""
     t = log["t"][:, 0]
     window = slice(*np.searchsorted(t, tare_window))
     sl = slice(window.stop, None)
 
-    def tared(signal):
-        return signal[sl] - signal[window].mean(axis=0)
-
     result = errors(log["estimated"][sl], log["sensor"][sl])
     result.update(errors(log["estimated"][sl], log["true"][sl], "vs_true_"))
     result.update(errors(log["estimated_untared"][sl], log["sensor"][sl], "untared_"))
-    result.update(errors(tared(log["estimated_raw"]), log["sensor"][sl], "raw_"))
-    jacobians = log["jacobian"].reshape(-1, 6, 7)
-    injected = np.einsum("nij,nj->ni", np.linalg.pinv(np.transpose(jacobians, (0, 2, 1))), log["tau_error"])
-    result.update(errors(tared(injected), np.zeros_like(injected[sl]), "injected_"))
+    result.update(errors(log["estimated_raw"][sl], log["sensor"][sl], "raw_"))
+    jacobians = log["jacobian"][sl].reshape(-1, 6, 7)
+    tau_error = log["tau_error"][sl] - log["tau_error"][window].mean(axis=0)
+    injected = np.einsum("nij,nj->ni", np.linalg.pinv(np.transpose(jacobians, (0, 2, 1))), tau_error)
+    result.update(errors(injected, np.zeros_like(injected), "injected_"))
     result["sensor_force_peak_n"] = np.abs(log["sensor"][sl, :3]).max(axis=0).tolist()
     result["sensor_torque_peak_nm"] = np.abs(log["sensor"][sl, 3:]).max(axis=0).tolist()
     return result
@@ -152,6 +160,7 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
     noise = _noise_model()
     summary["injected_joint_torque_noise_std_nm"] = noise[0]
     summary["injected_joint_torque_bias_max_nm"] = noise[1]
+    summary["injected_joint_torque_scale_error_max"] = noise[2]
     summary["paper"] = PAPER
     common.write_json(out / "estimation.json", summary)
     figures(results[0]["log"], out)
@@ -162,7 +171,7 @@ def _noise_model():
     import vamm.sim
 
     n = vamm.sim.SimulationOptions().torque_noise
-    return np.asarray(n.noise_std).tolist(), np.asarray(n.bias_max).tolist()
+    return np.asarray(n.noise_std).tolist(), np.asarray(n.bias_max).tolist(), float(n.scale_error_max)
 
 
 def figures(log, out):
@@ -202,5 +211,7 @@ def table(summary):
                 f"{summary['untared_' + mx][i]:.{digits}f} / {summary['untared_' + rms][i]:.{digits}f} |")
     noise = ", ".join(f"{x:g}" for x in summary["injected_joint_torque_noise_std_nm"])
     bias = ", ".join(f"{x:g}" for x in summary["injected_joint_torque_bias_max_nm"])
-    return (f"Table 3 ({summary['trials']} trials; injected joint-torque noise std [{noise}] N m, bias up to "
-            f"[{bias}] N m, one-cycle delay; estimate tared at rest before contact)\n\n" + "\n".join(lines))
+    scale = 100.0 * summary["injected_joint_torque_scale_error_max"]
+    return (f"Table 3 ({summary['trials']} trials; injected joint-torque noise std [{noise}] N m, offsets up to "
+            f"[{bias}] N m, sensitivity error up to {scale:g} %, one-cycle delay; estimate tared in joint "
+            f"space at rest before contact)\n\n" + "\n".join(lines))

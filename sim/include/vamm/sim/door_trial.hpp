@@ -8,16 +8,18 @@
 // height wrong), the map of the box (its ranging error), and the handle as it sees it before grasping:
 // during B the EE reference is carried by a minimum-jerk blend to the observed bar (perception_offset
 // = observed bar - planned grasp point), and the press and swing arcs keep the plan's geometry carried
-// with it, so their radius error stays and the admittance absorbs it. The wrench estimate is tared over
-// the last tare_duration at rest at the pre-grasp pose, before anything touches the tool (its
-// configuration-dependent bias would otherwise turn the tool through the orientation admittance).
+// with it, so their radius error stays and the admittance absorbs it. The wrench estimate is tared in
+// joint space over the last tare_duration at rest at the pre-grasp pose, before anything touches the tool:
+// the mean residual tau_model - tau_sensor becomes the estimator's torque offset (Simulation::
+// set_torque_offset), which removes the sensors' offsets at every later pose. A wrench subtracted at
+// that pose would not: the pseudo-inverse maps the same joint offsets to a different wrench elsewhere,
+// and the orientation admittance turns the tool by the difference.
 //
 // DoorTrialReference is the reference function of the runner (run_trial's reference(t, sim)); it reads
 // the events (grasp engaged, latch released) from the scene. run_door_trial runs the runner's own cycle
-// (detail::close_loop_cycle) and adds what run_trial has no hook for: the tared wrench into the
-// controller and the end of the trial on the sequencer's event (Done or Aborted) instead of a fixed
-// duration. Python's vamm.experiments.door.trial() is the same
-// logic through the bindings; tests/python/test_door_trial.py runs both on one layout.
+// (detail::close_loop_cycle) and adds what run_trial has no hook for: the end of the trial on the
+// sequencer's event (Done or Aborted) instead of a fixed duration. Python's vamm.experiments.door.trial()
+// is the same logic through the bindings; tests/python/test_door_trial.py runs both on one layout.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
@@ -203,19 +205,16 @@ class DoorTrialReference {
       approach_started_ = true;
       approach_start_ = sequencer_.time();
     }
-    sample_tare(sim.measurement());
+    sample_tare(sim);
     return reference();
   }
-
-  // The estimate with the tare removed (the tare is zero until its samples are complete).
-  Vector6 tared(const Vector6& estimate) const { return estimate - tare_; }
 
   Status status() const noexcept { return status_; }
   DoorPhase phase() const noexcept { return sequencer_.phase(); }
   bool finished() const noexcept { return sequencer_.finished(); }
   bool grasp_seen() const noexcept { return grasped_; }
   bool latch_release_seen() const noexcept { return released_; }
-  const Vector6& tare() const noexcept { return tare_; }
+  const ArmVector& torque_offset() const noexcept { return offset_; }
   const Sequencer& sequencer() const noexcept { return sequencer_; }
 
  private:
@@ -237,14 +236,17 @@ class DoorTrialReference {
   }
 
   // B's insertion starts approach_move = nominal(B) - insert_duration after B's start; the tare
-  // averages the tare_samples cycles before it, the tool at rest in free space.
-  void sample_tare(const Measurement& m) {
+  // averages the residual over the tare_samples cycles before it, the tool at rest in free space, and
+  // hands it to the estimator, from the next measurement on.
+  void sample_tare(Simulation& sim) {
     if (!approach_started_ || collected_ >= tare_samples_) return;
     const double insertion = approach_start_ + sequencer_.nominal_duration(DoorPhase::Approach) -
                              config_.sequencer.trajectory.insert_duration;
     if (sequencer_.time() < insertion - config_.tare_duration) return;
-    sum_ += m.estimated_wrench;
-    if (++collected_ == tare_samples_) tare_ = sum_ / double(tare_samples_);
+    sum_ += sim.measurement().tau_model - sim.measurement().tau_sensor;
+    if (++collected_ < tare_samples_) return;
+    offset_ = sum_ / double(tare_samples_);
+    if (!ok(sim.set_torque_offset(offset_))) status_ = Status::NonFiniteInput;
   }
 
   DoorTrialConfig config_;
@@ -252,8 +254,8 @@ class DoorTrialReference {
   double dt_;
   int tare_samples_;
   int collected_ = 0;
-  Vector6 sum_ = Vector6::Zero();
-  Vector6 tare_ = Vector6::Zero();
+  ArmVector sum_ = ArmVector::Zero();
+  ArmVector offset_ = ArmVector::Zero();
   bool approach_started_ = false;
   double approach_start_ = 0.0;
   bool grasped_ = false;
@@ -266,7 +268,7 @@ struct DoorTrialResult {
   TrialLog log;
   std::vector<DoorPhase> phase;               // the sequencer's phase at each row
   std::vector<Eigen::Vector2d> planned_path;  // the base path's waypoints
-  Vector6 tare = Vector6::Zero();
+  ArmVector torque_offset = ArmVector::Zero();  // the joint-space tare the trial set
   bool grasped = false;
   bool latch_released = false;
   DoorPhase final_phase = DoorPhase::Idle;
@@ -305,12 +307,13 @@ inline DoorTrialModel door_trial_model(const Simulation& sim, double wheel_rim_s
 
 namespace detail {
 
-// The runner's cycle (see run_trial) with the tared estimate and the sequencer's end. The controller
-// reads the encoders of the measurement, as the Python trial does.
+// The runner's cycle (see run_trial) with the sequencer's end. The controller reads the encoders of the
+// measurement, as the Python trial does.
 template <typename Law_>
 DoorTrialResult run_door_trial_with(Simulation& sim, const DoorTrialConfig& config) {
   require_door_trial(config.validate());
   sim.reset(config.start);
+  sim.set_torque_offset(ArmVector::Zero());  // untared until this trial's own tare
   sim.set_auto_grasp(!config.grasp_in_phase_c);
   DoorTrialModel wmm = door_trial_model(sim, config.wheel_rim_speed_limit);
   const Coordinates q0 = sim.measurement().q;
@@ -343,10 +346,10 @@ DoorTrialResult run_door_trial_with(Simulation& sim, const DoorTrialConfig& conf
     }
     if (reference.finished()) break;
     const Measurement& m = sim.measurement();
-    if (!close_loop_cycle(sim, controller, m.q, reference.tared(m.estimated_wrench), target, t, log)) break;
+    if (!close_loop_cycle(sim, controller, m.q, m.estimated_wrench, target, t, log)) break;
     result.phase.push_back(reference.phase());
   }
-  result.tare = reference.tare();
+  result.torque_offset = reference.torque_offset();
   result.grasped = reference.grasp_seen();
   result.latch_released = reference.latch_release_seen();
   result.final_phase = reference.phase();

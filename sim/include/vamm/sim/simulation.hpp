@@ -47,20 +47,27 @@ struct ModelErrors {
   double com_offset = 0.005;
 };
 
-// Joint torques as the robot reads them: the true output-side torque plus a bias per joint (drawn
-// once per trial, uniformly in [-bias_max, bias_max]) plus white Gaussian noise of noise_std, delivered
-// delay_cycles control cycles late. Defaults: strain-gauge joint torque sensors of a 39 N m actuator
-// resolve about 0.1 N m per 1 kHz sample (0.02 N m for the 9 N m wrist actuators); the offsets are
-// tared at the start of a trial, leaving the drift and the configuration-dependent part, 0.2 N m
-// (0.02 N m at the wrist); the Gen3's 1 kHz low-level loop returns the feedback of the previous cycle
-// (one cycle). With the model errors these give, at the paper's q0 under a push that comes and goes,
-// force errors of 0.3-1.0 N RMS and 1-3 N at most (Table 3: 0.9-1.8 N RMS, 2.4-5.3 N at most) and
-// torque errors of 0.04-0.27 N m RMS (Table 3: 0.03 N m): joints 2, 4 and 6 share the world y axis at
-// q0, so their offsets alias into an EE torque about y. tests/integration/test_sim_estimation.cpp
+// Joint torques as the robot reads them: the true output-side torque scaled by a sensitivity error per
+// joint (drawn once per trial, uniformly within scale_error_max of 1), plus an offset per joint (drawn
+// once per trial, uniformly in [-bias_max, bias_max]), plus white Gaussian noise of noise_std, delivered
+// delay_cycles control cycles late. Defaults:
+// - noise: strain-gauge joint torque sensors of a 39 N m actuator resolve about 0.1 N m per 1 kHz sample
+//   (0.02 N m for the 9 N m wrist actuators);
+// - offset: the zero drifts by up to 0.2 N m (0.02 N m at the wrist) since the sensors were last
+//   zeroed; constant over a trial, so a joint-space tare at rest (set_torque_offset) removes it;
+// - sensitivity: a calibrated strain-gauge sensor reads within 2 % of the true torque, an error that
+//   grows with the load and so changes with the configuration: no tare removes it;
+// - delay: the Gen3's 1 kHz low-level loop returns the feedback of the previous cycle (one cycle).
+// With the model errors these give, at the paper's q0 under a push that comes and goes, tared in joint
+// space before it, force errors of 0.12-0.20 N RMS and 0.4-0.7 N at most (Table 3: 0.9-1.8 N RMS,
+// 2.4-5.3 N at most) and torque errors of 0.01-0.06 N m RMS and 0.05-0.2 N m at most (Table 3:
+// 0.03 N m, 0.09-0.11 N m): joints 2, 4 and 6 share the world y axis at q0, so their noise and
+// sensitivity errors alias into an EE torque about y. tests/integration/test_sim_estimation.cpp
 // measures this.
 struct TorqueSensorNoise {
   ArmVector noise_std = (ArmVector() << 0.1, 0.1, 0.1, 0.1, 0.02, 0.02, 0.02).finished();
   ArmVector bias_max = (ArmVector() << 0.2, 0.2, 0.2, 0.2, 0.02, 0.02, 0.02).finished();
+  double scale_error_max = 0.02;  // sensitivity error, a fraction of the reading
   int delay_cycles = 1;
 };
 
@@ -139,6 +146,11 @@ class Simulation {
 
   // Servo targets, held until changed: base rates [x', y', theta'] (world) and arm joint velocities.
   // A NaN or Inf target returns Status::NonFiniteInput and sets that target to zero.
+  // The robot's joint-space tare of its wrench estimate (WrenchEstimator::set_torque_offset), typically the
+  // mean of tau_model - tau_sensor over a rest with nothing touching the tool. It applies from the next
+  // measurement; reset() keeps it, randomize() clears it (a new draw of the sensors' offsets).
+  Status set_torque_offset(const ArmVector& offset) { return estimator_.set_torque_offset(offset); }
+  const ArmVector& torque_offset() const noexcept { return estimator_.torque_offset(); }
   Status set_base_rates(const Vector3& rates);
   Status set_arm_velocities(const ArmVector& velocities);
   // v = [v_b; v_m] through any base model: base rates = G(q_b) v_b at the current base pose (eq. 1).
@@ -263,6 +275,7 @@ class Simulation {
   WrenchEstimator<double, kArmJoints> estimator_;
   std::mt19937_64 random_;
   ArmVector torque_bias_ = ArmVector::Zero();
+  ArmVector torque_scale_ = ArmVector::Ones();
   std::vector<ArmVector> torque_history_;
   std::size_t history_next_ = 0;
   std::size_t history_count_ = 0;
