@@ -1,9 +1,10 @@
 """Where the door's torque comes from: one door trial (scenario 1, the first trial of
 ``python -m vamm.experiments door --seed 1``) under the harness's default sensing, ideal sensing, and the
-default with one error source removed at a time (joint-torque bias, joint-torque noise, the robot model's
-mass and centre-of-mass errors). Prints phase D-E's peak torque, phase E's mean torque about the lever axis
-and the vertical, the estimate's mean error about the vertical, and the oscillation of the estimate above
-2 Hz. Exits non-zero unless every variant opens the door and the ideal one reads the true wrench."""
+default with one error source removed at a time (joint-torque offsets, sensitivity errors and noise, the
+robot model's mass and centre-of-mass errors). Prints phase D-E's peak torque, phase E's mean torque
+about the lever axis and the vertical, the estimate's mean error about the vertical, and the
+oscillation of the estimate above 2 Hz. Exits non-zero unless every variant opens the door and the ideal
+one reads the true wrench."""
 
 import copy
 import sys

@@ -161,14 +161,18 @@ def test_the_door_sensing_variants_remove_one_error_source_each():
         noise, errors = options.torque_noise, options.model_errors
         if name == "ideal":
             assert not np.any(noise.bias_max) and not np.any(noise.noise_std) and noise.delay_cycles == 0
+            assert noise.scale_error_max == 0.0
             assert errors.mass_fraction == 0.0 and errors.com_offset == 0.0
             continue
-        removed = {"no_torque_bias": "bias", "no_torque_noise": "noise", "no_model_errors": "model"}.get(name)
+        removed = {"no_torque_bias": "bias", "no_torque_scale_error": "scale", "no_torque_noise": "noise",
+                   "no_model_errors": "model"}.get(name)
         expect_bias = 0.0 if removed == "bias" else 1.0
+        expect_scale = 0.0 if removed == "scale" else 1.0
         expect_noise = 0.0 if removed == "noise" else 1.0
         expect_model = 0.0 if removed == "model" else 1.0
         np.testing.assert_array_equal(noise.bias_max, expect_bias * np.asarray(default.torque_noise.bias_max))
         np.testing.assert_array_equal(noise.noise_std, expect_noise * np.asarray(default.torque_noise.noise_std))
+        assert noise.scale_error_max == expect_scale * default.torque_noise.scale_error_max
         assert noise.delay_cycles == default.torque_noise.delay_cycles
         assert errors.mass_fraction == expect_model * default.model_errors.mass_fraction
         assert errors.com_offset == expect_model * default.model_errors.com_offset

@@ -146,6 +146,35 @@ def start_at_paper_q0(config, seed):
     return sim, wmm, pose0[:3, 3].copy(), quat_from_matrix(pose0[:3, :3]), np.asarray(q[:2]).copy()
 
 
+class JointTorqueTare:
+    """The joint-space tare of the wrench estimate before contact, as a robot zeroes its force sensing:
+    the mean residual tau_model - tau_sensor over the window [start, end) s, at rest with nothing touching
+    the tool, becomes the estimator's torque offset (Simulation.set_torque_offset) at `end`."""
+
+    def __init__(self, window):
+        self.start, self.end = window
+        self.total, self.count, self.offset = np.zeros(7), 0, None
+
+    @property
+    def done(self):
+        return self.offset is not None
+
+    def update(self, sim, measurement, t):
+        """Collects the residual inside the window and sets the offset at its end; True once set. The
+        measurement at hand was taken before it: the estimate carries the tare from the next one on."""
+        if self.done:
+            return True
+        if t >= self.end:
+            self.offset = self.total / max(self.count, 1)
+            if sim.set_torque_offset(self.offset) != vamm.Status.OK:
+                raise RuntimeError("tare: the mean residual is not finite")
+            return True
+        if t >= self.start:
+            self.total += np.asarray(measurement.tau_model) - np.asarray(measurement.tau_sensor)
+            self.count += 1
+        return False
+
+
 def write_json(path, data):
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -42,6 +42,9 @@ CONFIG = {
         "rotation_axis": [0.0, 0.0, 1.0],
         "rotational_stiffness_n_m_rad": 10.0,
         "rotational_damping_n_m_s_rad": 0.2,
+        # The estimate is tared in joint space at rest before the hand takes the tool (as in [estimation]),
+        # the robot holding still until then; the earliest contact starts at 1.85 s.
+        "tare_window_s": [0.3, 0.8],
     },
     "estimation": {
         # Sec. 4.3 / Table 3: the admittance runs with zero desired wrench and a fixed reference while the

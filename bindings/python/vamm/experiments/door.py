@@ -54,7 +54,7 @@ def estimated_door_parameters(cfg):
 
 # Sensing variants of the harness (SENSING): the default sensor model, the ideal one, and the default with
 # one of its error sources removed, to attribute the wrench the tool carries to its causes.
-SENSING = ["default", "ideal", "no_torque_bias", "no_torque_noise", "no_model_errors"]
+SENSING = ["default", "ideal", "no_torque_bias", "no_torque_scale_error", "no_torque_noise", "no_model_errors"]
 
 
 def sensing_options(name):
@@ -69,6 +69,8 @@ def sensing_options(name):
     noise, errors = options.torque_noise, options.model_errors
     if name == "no_torque_bias":
         noise.bias_max = np.zeros(7)
+    if name == "no_torque_scale_error":
+        noise.scale_error_max = 0.0
     if name == "no_torque_noise":
         noise.noise_std = np.zeros(7)
     if name == "no_model_errors":

@@ -64,26 +64,19 @@ def trial(spec):
            [("t", 1), ("sensor", 6), ("true", 6), ("estimated", 6), ("estimated_untared", 6),
             ("estimated_raw", 6), ("tau_error", 7), ("jacobian", 42)]}
     zero_twist = np.zeros(6)
-    tare_from, tare_until = ec["tare_window_s"]
-    tare_sum, tare_count, torque_offset = np.zeros(7), 0, None
+    tare = common.JointTorqueTare(ec["tare_window_s"])
     grab_p = grab_q = None
     for k in range(steps):
         t = sim.time
         position, orientation = sim.tool_pose
         twist = sim.tool_twist
         m = sim.measurement
-        if torque_offset is None and t >= tare_until:
-            # The tare is complete (the estimator subtracts it from the next measurement on); the hand
-            # takes the tool where it is now.
-            torque_offset = tare_sum / max(tare_count, 1)
-            if sim.set_torque_offset(torque_offset) != vamm.Status.OK:
-                raise RuntimeError("estimation: the tare is not finite")
+        tared_before = tare.done
+        if tare.update(sim, m, t) and not tared_before:
+            # The tare is complete; the hand takes the tool where it is now.
             grab_p, grab_q = np.asarray(position).copy(), np.asarray(orientation).copy()
-        elif torque_offset is None and t >= tare_from:
-            tare_sum += np.asarray(m.tau_model) - np.asarray(m.tau_sensor)
-            tare_count += 1
         wrench = np.zeros(6)
-        if torque_offset is not None:
+        if tare.done:
             offset, rate = anchor_offset(pushes, t)
             anchor_q = common.quat_mul(common.quat_from_axis_angle([1, 0, 0], 0.0) if not offset[3:].any()
                                        else common.quat_from_axis_angle(offset[3:], np.linalg.norm(offset[3:])),
@@ -92,8 +85,8 @@ def trial(spec):
             wrench[3:] = (grip["kr"] * common.rotation_vector(common.quat_mul(anchor_q, common.conjugate(orientation)))
                           + grip["dr"] * (rate[3:] - twist[3:]))
         sim.apply_tool_wrench(wrench)
-        # Until the tare is known the robot holds still on zero wrench, as before any contact.
-        estimate = np.asarray(m.estimated_wrench) if torque_offset is not None else np.zeros(6)
+        # Until the estimate carries the tare the robot holds still on zero wrench, as before any contact.
+        estimate = np.asarray(m.estimated_wrench) if tared_before else np.zeros(6)
         status = controller.step(m.q, estimate, p0, quat0, zero_twist, b0, np.zeros(2), dt)
         if status != vamm.Status.OK:
             raise RuntimeError(f"estimation: controller {status} at t = {t:.3f} s")
@@ -101,9 +94,9 @@ def trial(spec):
         log["sensor"][k], log["true"][k] = m.sensor_wrench, m.true_wrench
         # What the estimate would read without the tare: the offset mapped back at this pose.
         untared = np.asarray(m.estimated_wrench)
-        if torque_offset is not None:
+        if tared_before:
             jacobian = np.asarray(m.jacobian)
-            untared = untared + np.linalg.solve(jacobian @ jacobian.T, jacobian @ torque_offset)
+            untared = untared + np.linalg.solve(jacobian @ jacobian.T, jacobian @ tare.offset)
         log["estimated"][k], log["estimated_untared"][k] = estimate, untared
         log["estimated_raw"][k] = m.estimated_raw
         log["tau_error"][k] = np.asarray(m.tau_sensor) - np.asarray(m.tau_true)

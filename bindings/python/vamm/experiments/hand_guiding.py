@@ -74,6 +74,7 @@ def trial(spec):
            [("t", 1), ("applied", 6), ("estimated", 6), ("position", 3), ("velocity", 6),
             ("rotation", 3), ("stiffness", 6), ("damping", 6), ("mass", 6), ("q", 10)]}
     zero_twist = np.zeros(6)
+    tare = common.JointTorqueTare(hc["tare_window_s"])
     for k in range(steps):
         t = sim.time
         position, orientation = sim.tool_pose
@@ -88,13 +89,16 @@ def trial(spec):
                               + hand["rotational_damping"] * (rate * hand["angle"] * axis - twist[3:]))
             sim.apply_tool_wrench(wrench)
         m = sim.measurement
-        status = controller.step(m.q, m.estimated_wrench, p0, quat0, zero_twist, b0, np.zeros(2), dt)
+        # Until the estimate carries the tare the robot holds still on zero wrench, as before any contact.
+        estimate = np.asarray(m.estimated_wrench) if tare.done else np.zeros(6)
+        tare.update(sim, m, t)
+        status = controller.step(m.q, estimate, p0, quat0, zero_twist, b0, np.zeros(2), dt)
         if status != vamm.Status.OK:
             raise RuntimeError(f"hand guiding {law}/{variant}: controller {status} at t = {t:.3f} s")
         gains = controller.report.admittance_gains
         log["t"][k] = t
         log["applied"][k] = m.applied_wrench
-        log["estimated"][k] = m.estimated_wrench
+        log["estimated"][k] = estimate
         log["position"][k] = np.asarray(position) - tool_p0
         log["velocity"][k] = twist
         log["q"][k] = sim.q
