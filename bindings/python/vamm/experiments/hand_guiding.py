@@ -1,8 +1,9 @@
 """Sec. 4.3 hand guiding in the simulator (Figs. 9-11, Table 4): the WMM holds its initial pose while a
 simulated hand pushes the tool about 20 mm along x (the harness's operator) and, in a rotational
 variant, twists it about 10 deg (a rotational spring-damper hand applied at the tool point). The
-controller reads the joint-torque wrench estimate; forces, displacements and work are the simulator's
-ground truth. The three gain laws meet the same hand in each trial."""
+controller reads the joint-torque wrench estimate, tared in joint space at rest before the hand takes the
+tool (config "tare_window_s"); forces, displacements and work are the simulator's ground truth. The
+three gain laws meet the same hand in each trial."""
 
 import numpy as np
 
