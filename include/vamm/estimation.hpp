@@ -32,7 +32,8 @@ struct WrenchEstimatorConfig {
   // A joint-torque error d tau reaches the estimate amplified by sigma / (sigma^2 + lambda^2), 1 / sigma
   // undamped. The 0.1 threshold caps that gain at 13.6 (near sigma_min = 0.044); a 0.04 threshold let it
   // reach 25. A Gen3 turning its wrist towards q6 = 0 while it opens a door passes sigma_min 0.06, where
-  // 2 % sensitivity errors of the shoulder's torques would read as newton-metres at the tool.
+  // 2 % sensitivity errors of the shoulder's torques would read as newton-metres at the tool. The price:
+  // the wrench along J's weakest direction reads sigma^2 / (sigma^2 + lambda^2) of itself, 78 % at 0.06.
   Scalar damping_threshold = Scalar(0.1);
   Scalar max_damping = Scalar(0.04);
   // First-order low-pass on the wrench; 0 disables it. 20 Hz keeps the phase lag at the admittance
