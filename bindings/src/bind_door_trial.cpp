@@ -107,8 +107,8 @@ void bind_door_trial(py::module_& m) {
       py::arg("simulation"), py::arg("config"),
       "One door trial (Sec. 4.3, phases A-E) all in C++: resets the simulation to config.start, runs\n"
       "until the sequencer ends it or duration_limit passes. Returns run_trial's log as numpy arrays\n"
-      "plus phase (index in '-ABCDE'), planned_path, torque_offset, grasped_seen, latch_released, final_phase,\n"
-      "max_door_angle, min_clearance and success (Table 5's criteria).");
+      "plus phase (index in '-ABCDE'), planned_path, torque_offset, grasped_seen, latch_released,\n"
+      "final_phase, max_door_angle, min_clearance and success (Table 5's criteria).");
 #else
   (void)m;
 #endif

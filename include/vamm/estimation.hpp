@@ -79,13 +79,11 @@ class WrenchEstimator {
   template <typename DerivedOffset>
   Status set_torque_offset(const Eigen::MatrixBase<DerivedOffset>& offset) noexcept {
     if (!offset.allFinite()) return Status::NonFiniteInput;
-    const JointVector change = offset - offset_;
     if (filter_started_) {
-      const detail::Cholesky<Eigen::Matrix<Scalar, 6, 6>> factor(
-          jacobian_.lazyProduct(jacobian_.transpose()) +
-          damping_ * damping_ * Eigen::Matrix<Scalar, 6, 6>::Identity());
-      if (!factor.ok()) return Status::NumericalFailure;
-      const Wrench shift = factor.solve(jacobian_.lazyProduct(change));
+      Wrench shift;
+      if (!damped_wrench(jacobian_, jacobian_.lazyProduct(jacobian_.transpose()), damping_ * damping_,
+                         JointVector(offset - offset_), shift))
+        return Status::NumericalFailure;
       raw_ -= shift;
       filtered_ -= shift;
     }
@@ -129,11 +127,9 @@ class WrenchEstimator {
     smallest_singular_value(gram, sigma_min, eigenvector);
     const Scalar damping2 = damping_squared(sigma_min);
 
-    const detail::Cholesky<Eigen::Matrix<Scalar, 6, 6>> factor(
-        gram + damping2 * Eigen::Matrix<Scalar, 6, 6>::Identity());
-    if (!factor.ok()) return Status::NumericalFailure;
-    const Wrench raw = factor.solve(j.lazyProduct(tau_external));
-    if (!raw.allFinite()) return Status::NumericalFailure;
+    Wrench raw;
+    if (!damped_wrench(j, gram, damping2, tau_external, raw) || !raw.allFinite())
+      return Status::NumericalFailure;
 
     raw_ = raw;
     residual_ = residual;
@@ -155,6 +151,17 @@ class WrenchEstimator {
   Scalar damping() const noexcept { return damping_; }
 
  private:
+  // (J J^T + lambda^2 I)^-1 J tau, the damped (J^T)^+ applied to joint torques, from J's Gram matrix;
+  // false if the damped Gram matrix does not factor.
+  static bool damped_wrench(const Jacobian& j, const Eigen::Matrix<Scalar, 6, 6>& gram, Scalar damping2,
+                            const JointVector& tau, Wrench& wrench) noexcept {
+    const detail::Cholesky<Eigen::Matrix<Scalar, 6, 6>> factor(
+        gram + damping2 * Eigen::Matrix<Scalar, 6, 6>::Identity());
+    if (!factor.ok()) return false;
+    wrench = factor.solve(j.lazyProduct(tau));
+    return true;
+  }
+
   Scalar damping_squared(Scalar sigma_min) const noexcept {
     return detail::adaptive_damping_squared(sigma_min, config_.damping_threshold, config_.max_damping);
   }

@@ -144,13 +144,14 @@ class Simulation {
   // New random draws (model errors, torque biases, noise stream) for the next trial.
   void randomize(std::uint64_t seed);
 
-  // Servo targets, held until changed: base rates [x', y', theta'] (world) and arm joint velocities.
-  // A NaN or Inf target returns Status::NonFiniteInput and sets that target to zero.
   // The robot's joint-space tare of its wrench estimate (WrenchEstimator::set_torque_offset), typically the
   // mean of tau_model - tau_sensor over a rest with nothing touching the tool. It applies from the next
   // measurement; reset() keeps it, randomize() clears it (a new draw of the sensors' offsets).
   Status set_torque_offset(const ArmVector& offset) { return estimator_.set_torque_offset(offset); }
   const ArmVector& torque_offset() const noexcept { return estimator_.torque_offset(); }
+
+  // Servo targets, held until changed: base rates [x', y', theta'] (world) and arm joint velocities.
+  // A NaN or Inf target returns Status::NonFiniteInput and sets that target to zero.
   Status set_base_rates(const Vector3& rates);
   Status set_arm_velocities(const ArmVector& velocities);
   // v = [v_b; v_m] through any base model: base rates = G(q_b) v_b at the current base pose (eq. 1).
