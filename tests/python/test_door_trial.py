@@ -78,7 +78,8 @@ def as_door_log(result):
             "door": column(result["door_angle"]), "clearance": column(result["clearance"]),
             "ee": result["tool_pose"][:, :3], "lever": column(result["lever_angle"]),
             "lever_axis": np.array([np.ravel(true_door.lever_axis(a)) for a in np.ravel(result["door_angle"])]),
-            "hinge": np.asarray(true_door.hinge_position)}
+            "hinge": np.asarray(true_door.hinge_position), "q": result["q"],
+            "tool_length": np.array([vsim.load(vsim.SceneSpec.door_opening()).geometry.tool_length])}
 
 
 @pytest.fixture(scope="module")
@@ -114,7 +115,8 @@ def test_cpp_and_python_door_trials_agree(trials):
     py_metrics = python["metrics"]
     assert python["success"] and cpp["success"]
     assert abs(cpp_metrics["door_angle_rad"] - py_metrics["door_angle_rad"]) < DOOR_ANGLE_TOLERANCE_RAD
-    for key in ("peak_ee_force_n", "peak_ee_torque_nm", "push_force_tangential_n", "push_torque_lever_axis_nm"):
+    for key in ("peak_ee_force_n", "peak_ee_torque_nm", "push_force_tangential_n",
+                "push_torque_lever_axis_nm", "min_arm_sigma_de"):
         assert cpp_metrics[key] == pytest.approx(py_metrics[key], rel=PEAK_RELATIVE_TOLERANCE), key
     assert abs(cpp_metrics["duration_s"] - py_metrics["duration_s"]) < DURATION_TOLERANCE_S
     # The same plan: both base paths pass the same waypoints (the same mapped box, the same start).

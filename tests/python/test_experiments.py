@@ -130,8 +130,36 @@ def test_door_one_trial_per_scenario(tmp_path):
     # tangential component) under either law; the stiffness sets only the radial and vertical mismatch
     # forces. Measured fixed / variable: about 1.1, not the issue's >= 1.3.
     assert summary["fixed_to_variable_peak_force_ratio"] > 0.0
+    # Wrench observability over D-E: a Gen3 holding a door handle stays clear of rank loss.
+    for name in ("scenario1", "scenario2", "scenario3", "scenario1_fixed"):
+        assert 0.0 < on_disk[name]["min_arm_sigma_de"][0] < 1.0, name
+    assert -1.0 <= summary["peak_torque_arm_sigma_correlation"] <= 1.0
     for fig in ("fig13_door_base.png", "fig14_door_ee.png", "fig15_door_scenarios.png"):
         assert (tmp_path / fig).stat().st_size > 10_000
+
+
+def test_arm_sigma_min_is_that_of_mujocos_own_jacobian():
+    """door.arm_sigma_min (the library's chain) against the smallest singular value of MuJoCo's Jacobian of
+    the tool site (mj_jacSite, Simulation.arm_jacobian) at the paper's q0 and at random arm poses."""
+    import vamm.sim as vsim
+
+    sim = vsim.load(vsim.SceneSpec.door_opening(), vsim.SimulationOptions.ideal(), seed=1)
+    q0 = np.asarray(vsim.Simulation.paper_q0())
+    rng = np.random.default_rng(5)
+    poses = [q0] + [q0 + np.concatenate([np.zeros(3), rng.uniform(-0.8, 0.8, 7)]) for _ in range(4)]
+    ours = door.arm_sigma_min(np.array([q[3:] for q in poses]), sim.geometry.tool_length)
+    for q, sigma in zip(poses, ours):
+        sim.reset(q)
+        mujoco = np.linalg.svd(np.asarray(sim.arm_jacobian), compute_uv=False)[-1]
+        assert sigma == pytest.approx(mujoco, rel=1e-6, abs=1e-9)
+    assert 0.05 < ours[0] < 0.15  # q0 lies near the estimator's damping threshold, 0.1
+
+
+def test_the_torque_sigma_correlation_of_a_line_is_minus_one():
+    line = [{"metrics": {"min_arm_sigma_de": s, "peak_ee_torque_nm": 2.0 - 10.0 * s}}
+            for s in (0.03, 0.05, 0.08)]
+    assert door.sigma_torque_correlation(line) == pytest.approx(-1.0, abs=1e-12)
+    assert np.isnan(door.sigma_torque_correlation(line[:2]))  # too few trials
 
 
 def short_tracking(executor, tmp_path):

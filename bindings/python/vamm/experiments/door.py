@@ -26,7 +26,7 @@ SCENARIOS = [("scenario1", 0, "variable"), ("scenario2", 1, "variable"), ("scena
 METRICS = ["peak_mb_error_mm", "rms_mb_error_mm", "peak_ee_force_n", "peak_ee_torque_nm",
            "min_obstacle_clearance_m", "door_angle_rad", "oscillation_force_pp_n", "oscillation_torque_pp_nm",
            "peak_ee_force_estimated_n", "peak_ee_force_whole_trial_n", "peak_ee_torque_whole_trial_nm",
-           "duration_s"]
+           "min_arm_sigma_de", "duration_s"]
 # Phase E in the door's own axes (push_decomposition).
 PUSH_METRICS = ["push_force_tangential_n", "push_force_radial_n", "push_force_vertical_n",
                 "push_torque_lever_axis_nm", "push_torque_vertical_nm", "push_estimate_error_lever_axis_nm",
@@ -210,6 +210,7 @@ def trial(spec):
     log["obstacle_size"] = np.array([size])
     log["torque_offset"] = torque_offset
     log["hinge"] = np.asarray(true_door.hinge_position)
+    log["tool_length"] = np.array([sim.geometry.tool_length])
     result_metrics = metrics(log, cfg)
     finished = sequencer.phase == vamm.DoorPhase.DONE
     success = bool(finished and grasped and released
@@ -262,6 +263,20 @@ def push_decomposition(log):
     }
 
 
+def arm_sigma_min(q_arm, tool_length):
+    """Smallest singular value of the Gen3's 6 x 7 Jacobian at the tool point (rows [v; w]), one per row
+    of q_arm (n x 7): how well the joint torques observe a wrench at the tool. The estimator's
+    (J^T)^+ amplifies a joint-torque error by up to 1 / sigma_min, and damps it below its threshold (0.1)."""
+    import vamm
+
+    chain = vamm.Chain.gen3(float(tool_length))
+    q_arm = np.atleast_2d(q_arm)
+    if not len(q_arm):
+        return np.zeros(0)
+    jacobians = np.stack([np.asarray(chain.jacobian(q)) for q in q_arm])
+    return np.linalg.svd(jacobians, compute_uv=False)[:, -1]
+
+
 def metrics(log, cfg):
     t = log["t"][:, 0]
     mb = np.linalg.norm(log["base_ref"][:, :2] - log["base"][:, :2], axis=1) * 1e3
@@ -280,6 +295,9 @@ def metrics(log, cfg):
         "peak_ee_force_estimated_n": float(np.linalg.norm(log["estimated"][de, :3], axis=1).max()) if de.any()
         else float("nan"),
         "min_obstacle_clearance_m": float(log["clearance"][:, 0].min()),
+        # The arm's wrench observability over D-E (see arm_sigma_min): the least sigma_min of J.
+        "min_arm_sigma_de": float(arm_sigma_min(log["q"][de, 3:], log["tool_length"][0]).min()) if de.any()
+        else float("nan"),
         "door_angle_rad": float(log["door"][:, 0].max()),
         "oscillation_force_pp_n": oscillation(log["estimated"][de, :3], t[de], cutoff),
         "oscillation_torque_pp_nm": oscillation(log["estimated"][de, 3:], t[de], cutoff),
@@ -313,10 +331,21 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
         summary[name] = block
     variable = summary["scenario1"]["peak_ee_force_n"][0]
     summary["fixed_to_variable_peak_force_ratio"] = summary["scenario1_fixed"]["peak_ee_force_n"][0] / variable
+    summary["peak_torque_arm_sigma_correlation"] = sigma_torque_correlation(results)
     summary["paper"] = PAPER
     common.write_json(out / "door.json", summary)
     figures(results, out, cfg)
     return summary
+
+
+def sigma_torque_correlation(results):
+    """Pearson correlation, over every trial of the run, of the least arm sigma_min in D-E with the peak
+    D-E torque (nan for fewer than 3 trials): how much of the torque's spread is wrench observability."""
+    pairs = np.array([[r["metrics"]["min_arm_sigma_de"], r["metrics"]["peak_ee_torque_nm"]] for r in results])
+    pairs = pairs[np.isfinite(pairs).all(axis=1)]
+    if len(pairs) < 3 or np.ptp(pairs[:, 0]) == 0.0 or np.ptp(pairs[:, 1]) == 0.0:
+        return float("nan")
+    return float(np.corrcoef(pairs.T)[0, 1])
 
 
 PHASE_COLOURS = {1: "#dde7f5", 2: "#e4f2dd", 3: "#f6ecd4", 4: "#f5dcdc", 5: "#e9def3"}
@@ -456,6 +485,7 @@ def table(summary):
                                                for n, _, _ in SCENARIOS) + " |")
     for key, digits in (("peak_mb_error_mm", 2), ("rms_mb_error_mm", 2), ("peak_ee_force_n", 1),
                         ("peak_ee_torque_nm", 2), ("min_obstacle_clearance_m", 3), ("door_angle_rad", 3),
+                        ("min_arm_sigma_de", 3),
                         ("oscillation_force_pp_n", 2), ("oscillation_torque_pp_nm", 3),
                         *((key, 2) for key in PUSH_METRICS)):
         cells = []
@@ -467,4 +497,6 @@ def table(summary):
         lines.append(f"| {key} | " + " | ".join(cells) + " |")
     lines.append(f"\nfixed / variable peak force (scenario 1): {summary['fixed_to_variable_peak_force_ratio']:.2f}; "
                  "paper bounds: peak force < 30 N, torque < 0.6 N m, D-E oscillation < 5 N and < 0.2 N m")
+    lines.append("correlation over the trials of the least arm sigma_min in D-E with the peak D-E torque: "
+                 f"{summary['peak_torque_arm_sigma_correlation']:.2f}")
     return f"Table 5 ({summary['trials_per_scenario']} trials per scenario, mean ± std)\n\n" + "\n".join(lines)
