@@ -155,6 +155,20 @@ def test_arm_sigma_min_is_that_of_mujocos_own_jacobian():
     assert 0.05 < ours[0] < 0.15  # q0 lies near the estimator's damping threshold, 0.1
 
 
+def test_the_door_dry_run_tracks_the_plan_and_measures_its_conditioning():
+    """door.rollout integrates the controller's command on zero wrench: with no compliance the EE stays
+    on its reference (checked through the model's forward kinematics) and the plan completes. (The least
+    sigma_min is checked against MuJoCo's Jacobian through arm_sigma_min above; here only its range.)"""
+    from vamm.experiments import common, config
+
+    seed = common.trial_seeds(1, "door", 1)[0]
+    dry = door.rollout({"config": config.CONFIG, "name": "scenario1", "index": 0, "law": "variable",
+                        "seed": seed, "trial": 0})
+    assert dry["final_phase"] == "done"
+    assert dry["max_ee_error_m"] < 1e-4
+    assert 0.0 < dry["min_arm_sigma_de"] < 0.5
+
+
 def test_the_torque_sigma_correlation_of_a_line_is_minus_one():
     line = [{"metrics": {"min_arm_sigma_de": s, "peak_ee_torque_nm": 2.0 - 10.0 * s}}
             for s in (0.03, 0.05, 0.08)]

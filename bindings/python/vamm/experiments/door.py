@@ -79,9 +79,12 @@ def sensing_options(name):
     return options
 
 
-def trial(spec):
-    """One door trial. spec: config, name, index (scenario), law, seed, trial, and optionally sensing
-    (one of SENSING; default "default")."""
+def prepare(spec):
+    """What a door trial starts from, drawn in the trial's order from its seed: the layout (true box and
+    map), the scene and its sensors (spec's sensing), the controller on the paper's q0, the sequencer's
+    plan from the estimated door, and the handle as seen (offset = observed bar - planned grasp point)."""
+    import types
+
     import vamm
     import vamm.sim
 
@@ -126,9 +129,37 @@ def trial(spec):
     if not plan.ok:
         raise RuntimeError(f"door {spec['name']}: plan {plan}")
     observed = true_door.grasp_position(0.0, 0.0) + rng.normal(0.0, dc["perception_sigma_m"], 3)
-    offset = observed - planned_door.grasp_position(0.0, 0.0)
-    approach_duration = sequencer.nominal_duration(vamm.DoorPhase.APPROACH)
-    insert_duration = trajectory.insert_duration
+    return types.SimpleNamespace(
+        sim=sim, wmm=wmm, controller=controller, true_door=true_door, planned_door=planned_door,
+        sequencer=sequencer, trajectory=trajectory, true_box=true_box, mapped_box=mapped_box, size=size,
+        offset=observed - planned_door.grasp_position(0.0, 0.0),
+        approach_duration=sequencer.nominal_duration(vamm.DoorPhase.APPROACH))
+
+
+def ee_reference(setup, approach_start):
+    """The EE reference position and twist of this cycle: the sequencer's, carried during B by a
+    minimum-jerk blend (from approach_start, None before B) to the observed bar."""
+    if approach_start is None:
+        s, rate = 0.0, 0.0
+    else:
+        s, rate = common.minimum_jerk(setup.sequencer.time, approach_start, setup.approach_duration)
+    twist = np.asarray(setup.sequencer.ee_twist).copy()
+    twist[:3] += rate * setup.offset
+    return setup.sequencer.ee_position + s * setup.offset, twist
+
+
+def trial(spec):
+    """One door trial. spec: config, name, index (scenario), law, seed, trial, and optionally sensing
+    (one of SENSING; default "default")."""
+    import vamm
+
+    cfg = spec["config"]
+    dc = cfg["door"]
+    setup = prepare(spec)
+    sim, controller, sequencer = setup.sim, setup.controller, setup.sequencer
+    true_door, true_box, mapped_box, size = setup.true_door, setup.true_box, setup.mapped_box, setup.size
+    approach_duration = setup.approach_duration
+    insert_duration = setup.trajectory.insert_duration
     tare_samples, torque_offset = [], np.zeros(7)
     path_waypoints = np.asarray(sequencer.base_path.waypoints)
 
@@ -157,13 +188,7 @@ def trial(spec):
         phase = sequencer.phase
         if phase == vamm.DoorPhase.APPROACH and approach_start is None:
             approach_start = sequencer.time
-        if approach_start is None:
-            s, rate = 0.0, 0.0
-        else:
-            s, rate = common.minimum_jerk(sequencer.time, approach_start, approach_duration)
-        ee_ref = sequencer.ee_position + s * offset
-        twist = np.asarray(sequencer.ee_twist).copy()
-        twist[:3] += rate * offset
+        ee_ref, twist = ee_reference(setup, approach_start)
         base_ref, base_rate = np.asarray(sequencer.base_pose), np.asarray(sequencer.base_rate)
         rows = dc["base_rows"]
         # The joint torque sensors' offsets would read as a wrench (up to ~1 N m about the tool axis
@@ -220,6 +245,47 @@ def trial(spec):
                            "final_phase": str(sequencer.phase)})
     return {"name": spec["name"], "trial": spec["trial"], "success": success, "metrics": result_metrics,
             "log": log}
+
+
+def rollout(spec):
+    """A kinematic dry run of one trial's plan, as a robot could run it before moving: the same layout,
+    plan and observed handle as trial(spec), the controller on zero wrench, q integrated from its
+    command (no dynamics, no compliance, no sensing), the grasp taken as engaged once C begins and the
+    latch as released once the lever reference passes the planned door's release. Returns the least
+    arm sigma_min over D-E (as metrics' min_arm_sigma_de), the largest distance of the EE (the model's
+    forward kinematics) from its reference, and the phase it ended in."""
+    import vamm
+
+    setup = prepare(spec)
+    sequencer, controller, wmm = setup.sequencer, setup.controller, setup.wmm
+    rows = spec["config"]["door"]["base_rows"]
+    dt = setup.sim.control_period
+    q = np.asarray(setup.sim.measurement.q, dtype=float).copy()
+    contact = (vamm.DoorPhase.GRASP, vamm.DoorPhase.PRESS, vamm.DoorPhase.PUSH, vamm.DoorPhase.DONE)
+    approach_start, sigma, ee_error = None, np.inf, 0.0
+    for _ in range(int(round(spec["config"]["door"]["duration_limit_s"] / dt))):
+        grasped = sequencer.phase in contact
+        released = sequencer.phase == vamm.DoorPhase.PUSH or (
+            sequencer.phase == vamm.DoorPhase.PRESS
+            and setup.planned_door.lever_past_release(sequencer.lever_reference))
+        if not sequencer.update(dt, grasped, released).ok:
+            raise RuntimeError(f"door rollout {spec['name']}: sequencer")
+        phase = sequencer.phase
+        if phase == vamm.DoorPhase.APPROACH and approach_start is None:
+            approach_start = sequencer.time
+        if sequencer.finished or phase == vamm.DoorPhase.ABORTED:
+            break
+        ee_ref, twist = ee_reference(setup, approach_start)
+        base_ref, base_rate = np.asarray(sequencer.base_pose), np.asarray(sequencer.base_rate)
+        status = controller.step(q, np.zeros(6), ee_ref, sequencer.ee_orientation, twist, base_ref[rows],
+                                 base_rate[rows], dt)
+        if status != vamm.Status.OK:
+            raise RuntimeError(f"door rollout {spec['name']}: controller {status}")
+        ee_error = max(ee_error, float(np.linalg.norm(np.asarray(wmm.ee_pose(q))[:3, 3] - ee_ref)))
+        if phase in (vamm.DoorPhase.PRESS, vamm.DoorPhase.PUSH):
+            sigma = min(sigma, float(arm_sigma_min(q[3:], setup.sim.geometry.tool_length)[0]))
+        q = q + np.asarray(wmm.coordinate_rates(q, controller.command)) * dt
+    return {"min_arm_sigma_de": sigma, "max_ee_error_m": ee_error, "final_phase": str(sequencer.phase)}
 
 
 def oscillation(signal, t, cutoff_hz):
