@@ -6,31 +6,56 @@ Jacobian over phases D-E, for the first trial of each scenario of ``python -m va
 
 --trials also runs each of those trials in the simulator: the dry run's optimum is not the trials'.
 --ablation runs the scenario 1 trial that goes unstable with the stop at 0.175 m under every sensing
-variant of door.SENSING. Exits non-zero unless every dry run completes the plan and tracks it."""
+variant of door.SENSING, and --damping the two trials that go unstable (0.175 and 0.20 m) with the
+variable law's force-dependent damping (eq. 15-16) changed one weight at a time, and with fixed gains.
+Exits non-zero unless every dry run completes the plan and tracks it."""
 
 import argparse
 import copy
 import sys
 
+import vamm
 from vamm.experiments import common, config, door
 
 SEED = 1  # the experiment's default seed
 TRIALS = 4  # per scenario, as in Table 5: the trial seeds are drawn as door.run draws them
 OFFSETS_M = (0.10, 0.15, 0.175, 0.20, 0.25)
+UNSTABLE = ((0.175, 0, 1), (0.20, 0, 0))  # (stop, scenario index, trial) of the trials that go unstable
 
 
-def spec(offset, scenario, trial, sensing="default"):
+def variable_law(part=None, weight=None, value=None):
+    """Sec. 4.3's variable-law parameters, with one weight of one part (translational or rotational)
+    replaced."""
+    parameters = vamm.paper_variable_parameters()
+    if part is not None:
+        shaping = getattr(parameters, part)
+        setattr(shaping, weight, value)
+        setattr(parameters, part, shaping)
+    return parameters
+
+
+DAMPING_VARIANTS = [
+    ("variable law, Sec. 4.3", "variable", variable_law()),
+    ("translational beta2 = 0", "variable", variable_law("translational", "beta2", 0.0)),
+    ("rotational beta2 = 0", "variable", variable_law("rotational", "beta2", 0.0)),
+    ("rotational b_min = 2.5 N m s/rad (paper: 1)", "variable", variable_law("rotational", "b_min", 2.5)),
+    ("fixed gains, Table 2", "fixed", vamm.paper_nominal_gains()),
+]
+
+
+def spec(offset, scenario, trial, sensing="default", law="variable"):
     cfg = copy.deepcopy(config.CONFIG)
     cfg["door"]["base_hinge_offset_m"] = offset
     seed = common.trial_seeds(SEED, "door", 3 * TRIALS)[scenario * TRIALS + trial]
-    return {"config": cfg, "name": f"scenario{scenario + 1}", "index": scenario, "law": "variable",
+    return {"config": cfg, "name": f"scenario{scenario + 1}", "index": scenario, "law": law,
             "seed": seed, "trial": trial, "sensing": sensing}
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", action="store_true", help="also run the trials in the simulator")
-    parser.add_argument("--ablation", action="store_true", help="the 0.175 m trial under every sensing variant")
+    parser.add_argument("--ablation", action="store_true", help="one unstable trial, each sensing variant")
+    parser.add_argument("--damping", action="store_true", help="the unstable trials, the damping changed")
     args = parser.parse_args(argv)
     ok = True
     print("| base stop toward the hinge [m] | " + " | ".join(f"scenario {s + 1}" for s in range(3)) + " |")
@@ -49,13 +74,26 @@ def main(argv=None):
             cells.append(cell)
         print(f"| {offset:.3f} | " + " | ".join(cells) + " |")
     if args.ablation:
-        print("\n| sensing | least sigma_min D-E | peak torque D-E [N m] | peak force D-E [N] | door opened |")
+        print("\n| sensing | least sigma_min D-E | peak torque D-E [N m] | peak force D-E [N] | opened |")
         print("|---|---|---|---|---|")
         for sensing in door.SENSING:
             result = door.trial(spec(0.175, 0, 1, sensing))
             m = result["metrics"]
             print(f"| {sensing} | {m['min_arm_sigma_de']:.3f} | {m['peak_ee_torque_nm']:.2f} | "
                   f"{m['peak_ee_force_n']:.1f} | {'yes' if result['success'] else 'no'} |")
+    if args.damping:
+        columns = [f"stop {o:.3f} m, scenario {s + 1} trial {t}" for o, s, t in UNSTABLE]
+        print("\n| admittance | " + " | ".join(columns) + " |")
+        print("|---|---|---|")
+        for title, law, parameters in DAMPING_VARIANTS:
+            cells = []
+            for offset, scenario, trial in UNSTABLE:
+                run = dict(spec(offset, scenario, trial, law=law), admittance=parameters)
+                result = door.trial(run)
+                m = result["metrics"]
+                cells.append(f"{m['peak_ee_torque_nm']:.2f} N m, {m['peak_ee_force_n']:.1f} N, "
+                             f"{'opened' if result['success'] else 'failed'}")
+            print(f"| {title} | " + " | ".join(cells) + " |")
     return 0 if ok else 1
 
 

@@ -81,8 +81,9 @@ def sensing_options(name):
 
 def prepare(spec):
     """What a door trial starts from, drawn in the trial's order from its seed: the layout (true box and
-    map), the scene and its sensors (spec's sensing), the controller on the paper's q0, the sequencer's
-    plan from the estimated door, and the handle as seen (offset = observed bar - planned grasp point)."""
+    map), the scene and its sensors (spec's sensing), the controller on the paper's q0 (the law's paper
+    parameters, or spec's admittance: parameters of that law), the sequencer's plan from the estimated
+    door, and the handle as seen (offset = observed bar - planned grasp point)."""
     import types
 
     import vamm
@@ -104,7 +105,8 @@ def prepare(spec):
     q = sim.measurement.q
     pose0 = wmm.ee_pose(q)
     p0, quat0 = pose0[:3, 3].copy(), common.quat_from_matrix(pose0[:3, :3])
-    controller = vamm.Controller(wmm, admittance_parameters(law), base_rows=dc["base_rows"],
+    gains = spec["admittance"] if "admittance" in spec else admittance_parameters(law)
+    controller = vamm.Controller(wmm, gains, base_rows=dc["base_rows"],
                                  ee_tracking_gain=dc["ee_tracking_gain"],
                                  base_tracking_gain=dc["base_tracking_gain"])
     controller.reset(p0, quat0)
@@ -150,7 +152,7 @@ def ee_reference(setup, approach_start):
 
 def trial(spec):
     """One door trial. spec: config, name, index (scenario), law, seed, trial, and optionally sensing
-    (one of SENSING; default "default")."""
+    (one of SENSING; default "default") and admittance (the law's parameters; default the paper's)."""
     import vamm
 
     cfg = spec["config"]
