@@ -51,49 +51,70 @@ def spec(offset, scenario, trial, sensing="default", law="variable"):
             "seed": seed, "trial": trial, "sensing": sensing}
 
 
+def print_table(header, rows):
+    print("| " + " | ".join(header) + " |")
+    print("|" + "---|" * len(header))
+    for row in rows:
+        print("| " + " | ".join(row) + " |")
+
+
+def dry_run_rows(with_trials):
+    """One row per stop: the dry run's least sigma_min per scenario (and the trial's, with_trials);
+    False as the second value if a dry run did not complete and track the plan."""
+    rows, ok = [], True
+    for offset in OFFSETS_M:
+        cells = [f"{offset:.3f}"]
+        for scenario in range(3):
+            dry = door.rollout(spec(offset, scenario, 0))
+            ok = ok and dry["final_phase"] == "done" and dry["max_ee_error_m"] < 1e-4
+            cell = f"{dry['min_arm_sigma_de']:.3f}"
+            if with_trials:
+                result = door.trial(spec(offset, scenario, 0))
+                m = result["metrics"]
+                cell += (f" (trial: {m['min_arm_sigma_de']:.3f}, {m['peak_ee_torque_nm']:.2f} N m, "
+                         f"{'opened' if result['success'] else 'failed'})")
+            cells.append(cell)
+        rows.append(cells)
+    return rows, ok
+
+
+def outcome(result):
+    m = result["metrics"]
+    return (f"{m['peak_ee_torque_nm']:.2f} N m, {m['peak_ee_force_n']:.1f} N, "
+            f"{'opened' if result['success'] else 'failed'}")
+
+
+def ablation_rows():
+    rows = []
+    for sensing in door.SENSING:
+        result = door.trial(spec(*UNSTABLE[0], sensing))
+        rows.append([sensing, f"{result['metrics']['min_arm_sigma_de']:.3f}", outcome(result)])
+    return rows
+
+
+def damping_rows():
+    rows = []
+    for title, law, parameters in DAMPING_VARIANTS:
+        runs = [dict(spec(*unstable, law=law), admittance=parameters) for unstable in UNSTABLE]
+        rows.append([title] + [outcome(door.trial(run)) for run in runs])
+    return rows
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", action="store_true", help="also run the trials in the simulator")
     parser.add_argument("--ablation", action="store_true", help="one unstable trial, each sensing variant")
     parser.add_argument("--damping", action="store_true", help="the unstable trials, the damping changed")
     args = parser.parse_args(argv)
-    ok = True
-    print("| base stop toward the hinge [m] | " + " | ".join(f"scenario {s + 1}" for s in range(3)) + " |")
-    print("|---|---|---|---|")
-    for offset in OFFSETS_M:
-        cells = []
-        for scenario in range(3):
-            dry = door.rollout(spec(offset, scenario, 0))
-            ok = ok and dry["final_phase"] == "done" and dry["max_ee_error_m"] < 1e-4
-            cell = f"{dry['min_arm_sigma_de']:.3f}"
-            if args.trials:
-                result = door.trial(spec(offset, scenario, 0))
-                m = result["metrics"]
-                cell += (f" (trial: {m['min_arm_sigma_de']:.3f}, {m['peak_ee_torque_nm']:.2f} N m, "
-                         f"{'opened' if result['success'] else 'failed'})")
-            cells.append(cell)
-        print(f"| {offset:.3f} | " + " | ".join(cells) + " |")
+    rows, ok = dry_run_rows(args.trials)
+    print_table(["base stop toward the hinge [m]"] + [f"scenario {s + 1}" for s in range(3)], rows)
     if args.ablation:
-        print("\n| sensing | least sigma_min D-E | peak torque D-E [N m] | peak force D-E [N] | opened |")
-        print("|---|---|---|---|---|")
-        for sensing in door.SENSING:
-            result = door.trial(spec(0.175, 0, 1, sensing))
-            m = result["metrics"]
-            print(f"| {sensing} | {m['min_arm_sigma_de']:.3f} | {m['peak_ee_torque_nm']:.2f} | "
-                  f"{m['peak_ee_force_n']:.1f} | {'yes' if result['success'] else 'no'} |")
+        print()
+        print_table(["sensing", "least sigma_min D-E", "peak torque and force D-E, door"], ablation_rows())
     if args.damping:
+        print()
         columns = [f"stop {o:.3f} m, scenario {s + 1} trial {t}" for o, s, t in UNSTABLE]
-        print("\n| admittance | " + " | ".join(columns) + " |")
-        print("|---|---|---|")
-        for title, law, parameters in DAMPING_VARIANTS:
-            cells = []
-            for offset, scenario, trial in UNSTABLE:
-                run = dict(spec(offset, scenario, trial, law=law), admittance=parameters)
-                result = door.trial(run)
-                m = result["metrics"]
-                cells.append(f"{m['peak_ee_torque_nm']:.2f} N m, {m['peak_ee_force_n']:.1f} N, "
-                             f"{'opened' if result['success'] else 'failed'}")
-            print(f"| {title} | " + " | ".join(cells) + " |")
+        print_table(["admittance"] + columns, damping_rows())
     return 0 if ok else 1
 
 
