@@ -79,7 +79,7 @@ def as_door_log(result):
             "ee": result["tool_pose"][:, :3], "lever": column(result["lever_angle"]),
             "lever_axis": np.array([np.ravel(true_door.lever_axis(a)) for a in np.ravel(result["door_angle"])]),
             "hinge": np.asarray(true_door.hinge_position), "q": result["q"],
-            "tool_length": np.array([vsim.load(vsim.SceneSpec.door_opening()).geometry.tool_length])}
+            "tool_length": np.array([result["tool_length"]])}
 
 
 @pytest.fixture(scope="module")
@@ -88,6 +88,7 @@ def trials():
     config, scene = cpp_config(cfg, INDEX, SEED, LAW)
     sim = vsim.load(scene, seed=SEED)
     cpp = vsim.run_door_trial(sim, config)
+    cpp["tool_length"] = sim.geometry.tool_length  # the arm's tool point, for door.metrics
     python = door.trial({"config": cfg, "index": INDEX, "law": LAW, "seed": SEED, "name": "scenario1",
                          "trial": 0})
     return cfg, cpp, python

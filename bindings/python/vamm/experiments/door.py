@@ -264,7 +264,7 @@ def rollout(spec):
     dt = setup.sim.control_period
     q = np.asarray(setup.sim.measurement.q, dtype=float).copy()
     contact = (vamm.DoorPhase.GRASP, vamm.DoorPhase.PRESS, vamm.DoorPhase.PUSH, vamm.DoorPhase.DONE)
-    approach_start, sigma, ee_error = None, np.inf, 0.0
+    approach_start, contact_q, ee_error = None, [], 0.0
     for _ in range(int(round(spec["config"]["door"]["duration_limit_s"] / dt))):
         grasped = sequencer.phase in contact
         released = sequencer.phase == vamm.DoorPhase.PUSH or (
@@ -285,9 +285,10 @@ def rollout(spec):
             raise RuntimeError(f"door rollout {spec['name']}: controller {status}")
         ee_error = max(ee_error, float(np.linalg.norm(np.asarray(wmm.ee_pose(q))[:3, 3] - ee_ref)))
         if phase in (vamm.DoorPhase.PRESS, vamm.DoorPhase.PUSH):
-            sigma = min(sigma, float(arm_sigma_min(q[3:], setup.sim.geometry.tool_length)[0]))
+            contact_q.append(q[3:].copy())
         q = q + np.asarray(wmm.coordinate_rates(q, controller.command)) * dt
-    return {"min_arm_sigma_de": sigma, "max_ee_error_m": ee_error, "final_phase": str(sequencer.phase)}
+    sigma = arm_sigma_min(np.array(contact_q), setup.sim.geometry.tool_length).min() if contact_q else np.inf
+    return {"min_arm_sigma_de": float(sigma), "max_ee_error_m": ee_error, "final_phase": str(sequencer.phase)}
 
 
 def oscillation(signal, t, cutoff_hz):
