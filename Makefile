@@ -75,9 +75,16 @@ wheel: deps
 
 test-wheel: wheel
 
+# One make per stage, each timed, so that a CI log shows where its time goes (the dependency check that
+# each stage repeats takes about a second).
+TEST_STAGES := test-cpp test-python test-consumer test-firmware test-asan test-aarch64 test-wheel test-fuzz
 test:
 	@start=$$(date +%s)
-	$(MAKE) --no-print-directory test-cpp test-python test-consumer test-firmware test-asan test-aarch64 test-wheel test-fuzz
+	for stage in $(TEST_STAGES); do
+	  stage_start=$$(date +%s)
+	  $(MAKE) --no-print-directory $$stage
+	  echo "make test: $$stage passed in $$(( $$(date +%s) - stage_start )) s"
+	done
 	echo "make test: all passed in $$(( $$(date +%s) - start )) s"
 
 # The door trials, the door video (GIF) and the snapshot strip at the phase boundaries in build/demo/video.
