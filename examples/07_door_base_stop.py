@@ -8,13 +8,16 @@ Jacobian over phases D-E, for the first trial of each scenario of ``python -m va
 --ablation runs the scenario 1 trial that goes unstable with the stop at 0.175 m under every sensing
 variant of door.SENSING, and --damping the two trials that go unstable (0.175 and 0.20 m) with the
 variable law's force-dependent damping (eq. 15-16) changed one weight at a time, and with fixed gains.
+--floor runs every variable-law trial of seeds 1-5 at those two stops with the paper's rotational
+b_min and with a higher one (240 trials; --jobs workers).
 Exits non-zero unless every dry run completes the plan and tracks it."""
 
 import argparse
 import copy
 import sys
 
-import vamm
+import numpy as np
+
 from vamm.experiments import common, config, door
 
 SEED = 1  # the experiment's default seed
@@ -23,30 +26,24 @@ OFFSETS_M = (0.10, 0.15, 0.175, 0.20, 0.25)
 UNSTABLE = ((0.175, 0, 1), (0.20, 0, 0))  # (stop, scenario index, trial) of the trials that go unstable
 
 
-def variable_law(part=None, weight=None, value=None):
-    """Sec. 4.3's variable-law parameters, with one weight of one part (translational or rotational)
-    replaced."""
-    parameters = vamm.paper_variable_parameters()
-    if part is not None:
-        shaping = getattr(parameters, part)
-        setattr(shaping, weight, value)
-        setattr(parameters, part, shaping)
-    return parameters
-
-
-DAMPING_VARIANTS = [
-    ("variable law, Sec. 4.3", "variable", variable_law()),
-    ("translational beta2 = 0", "variable", variable_law("translational", "beta2", 0.0)),
-    ("rotational beta2 = 0", "variable", variable_law("rotational", "beta2", 0.0)),
-    ("rotational b_min = 2.5 N m s/rad (paper: 1)", "variable", variable_law("rotational", "b_min", 2.5)),
-    ("fixed gains, Table 2", "fixed", vamm.paper_nominal_gains()),
+DAMPING_VARIANTS = [  # (title, law, overrides of the law's paper parameters, as door.law_parameters takes them)
+    ("variable law, Sec. 4.3", "variable", {}),
+    ("translational beta2 = 0", "variable", {"translational": {"beta2": 0.0}}),
+    ("rotational beta2 = 0", "variable", {"rotational": {"beta2": 0.0}}),
+    ("rotational b_min = 2.5 N m s/rad (paper: 1)", "variable", {"rotational": {"b_min": 2.5}}),
+    ("fixed gains, Table 2", "fixed", {}),
 ]
 
 
-def spec(offset, scenario, trial, sensing="default", law="variable"):
+FLOOR_STOPS_M = (0.175, 0.20)
+FLOOR_SEEDS = (1, 2, 3, 4, 5)
+ROTATIONAL_B_MIN = (1.0, 2.5)  # N m s/rad: Sec. 4.3's, and the one that opened both unstable trials
+
+
+def spec(offset, scenario, trial, sensing="default", law="variable", seed=SEED):
     cfg = copy.deepcopy(config.CONFIG)
     cfg["door"]["base_hinge_offset_m"] = offset
-    seed = common.trial_seeds(SEED, "door", 3 * TRIALS)[scenario * TRIALS + trial]
+    seed = common.trial_seeds(seed, "door", 3 * TRIALS)[scenario * TRIALS + trial]
     return {"config": cfg, "name": f"scenario{scenario + 1}", "index": scenario, "law": law,
             "seed": seed, "trial": trial, "sensing": sensing}
 
@@ -94,9 +91,29 @@ def ablation_rows():
 
 def damping_rows():
     rows = []
-    for title, law, parameters in DAMPING_VARIANTS:
-        runs = [dict(spec(*unstable, law=law), admittance=parameters) for unstable in UNSTABLE]
+    for title, law, overrides in DAMPING_VARIANTS:
+        runs = [dict(spec(*unstable, law=law), admittance=overrides) for unstable in UNSTABLE]
         rows.append([title] + [outcome(door.trial(run)) for run in runs])
+    return rows
+
+
+def floor_rows(jobs):
+    """Per stop and rotational b_min: the variable-law trials of FLOOR_SEEDS that failed, and the peak
+    D-E torque and torque oscillation over all of them."""
+    groups = [(offset, b_min) for offset in FLOOR_STOPS_M for b_min in ROTATIONAL_B_MIN]
+    specs = [dict(spec(offset, scenario, trial, seed=seed),
+                  admittance={"rotational": {"b_min": b_min}}, group=(offset, b_min))
+             for offset, b_min in groups for seed in FLOOR_SEEDS
+             for scenario in range(3) for trial in range(TRIALS)]
+    results = common.run_trials(door.trial, specs, jobs=jobs, label="door")
+    rows = []
+    for group in groups:
+        mine = [r for s, r in zip(specs, results) if s["group"] == group]
+        torque = [r["metrics"]["peak_ee_torque_nm"] for r in mine]
+        oscillation = [r["metrics"]["oscillation_torque_pp_nm"] for r in mine]
+        failed = sum(not r["success"] for r in mine)
+        rows.append([f"{group[0]:.3f}", f"{group[1]:g}", f"{failed} / {len(mine)}",
+                     f"{np.median(torque):.2f}", f"{max(torque):.2f}", f"{np.median(oscillation):.2f}"])
     return rows
 
 
@@ -105,6 +122,8 @@ def main(argv=None):
     parser.add_argument("--trials", action="store_true", help="also run the trials in the simulator")
     parser.add_argument("--ablation", action="store_true", help="one unstable trial, each sensing variant")
     parser.add_argument("--damping", action="store_true", help="the unstable trials, the damping changed")
+    parser.add_argument("--floor", action="store_true", help="seeds 1-5 at the cliff, two rotational b_min")
+    parser.add_argument("--jobs", type=int, default=None, help="worker processes for --floor")
     args = parser.parse_args(argv)
     rows, ok = dry_run_rows(args.trials)
     print_table(["base stop toward the hinge [m]"] + [f"scenario {s + 1}" for s in range(3)], rows)
@@ -115,6 +134,10 @@ def main(argv=None):
         print()
         columns = [f"stop {o:.3f} m, scenario {s + 1} trial {t}" for o, s, t in UNSTABLE]
         print_table(["admittance"] + columns, damping_rows())
+    if args.floor:
+        print()
+        print_table(["stop [m]", "rotational b_min [N m s/rad]", "failed", "median peak torque D-E [N m]",
+                     "largest [N m]", "median torque oscillation [N m]"], floor_rows(args.jobs))
     return 0 if ok else 1
 
 

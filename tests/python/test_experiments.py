@@ -176,6 +176,23 @@ def test_the_torque_sigma_correlation_of_a_line_is_minus_one():
     assert np.isnan(door.sigma_torque_correlation(line[:2]))  # too few trials
 
 
+def test_admittance_overrides_replace_only_the_named_fields_and_pickle():
+    """A door spec's admittance overrides (door.law_parameters) set exactly the fields they name, the
+    others keep Sec. 4.3's values (beta2 = 30, b_min = 100 for position, Table 2's M, B, K), and the spec
+    stays plain data that a process pool or a cluster can take."""
+    import pickle
+
+    overrides = {"rotational": {"b_min": 2.5}, "gamma": 0.3, "nominal": {"rotational": {"damping": [6.0] * 3}}}
+    p = door.law_parameters("variable", pickle.loads(pickle.dumps({"admittance": overrides}))["admittance"])
+    assert (p.rotational.b_min, p.gamma) == (2.5, 0.3)
+    np.testing.assert_array_equal(p.nominal.rotational.damping, [6.0] * 3)
+    assert (p.rotational.beta2, p.translational.b_min, p.alpha_time_constant) == (30.0, 100.0, 0.02)
+    np.testing.assert_array_equal(p.nominal.translational.damping, [800.0, 800.0, 600.0])
+    np.testing.assert_array_equal(p.nominal.rotational.stiffness, [10.0] * 3)
+    with pytest.raises(ValueError, match="'rotational.b_min'"):
+        door.law_parameters("fixed", {"rotational": {"b_min": 2.5}})  # fixed gains have no floor
+
+
 def short_tracking(executor, tmp_path):
     return experiments.run("tracking", tmp_path, trials=1, seed=9, executor=executor, duration_s=1.0,
                            progress=False)

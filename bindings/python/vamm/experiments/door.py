@@ -79,17 +79,38 @@ def sensing_options(name):
     return options
 
 
+def law_parameters(law, overrides=None):
+    """The law's paper parameters with overrides applied, nested as the parameters are: e.g.
+    {"rotational": {"b_min": 2.5}} for the variable law's eq. 16 floor on B_O, or {"gamma": 0.3}. Plain
+    data rather than a parameters object, so that a spec carrying it pickles and runs on any Executor.
+    An unknown field raises ValueError naming it."""
+    from .hand_guiding import admittance_parameters
+
+    parameters = admittance_parameters(law)
+    _override(parameters, overrides or {}, law, "")
+    return parameters
+
+
+def _override(parameters, overrides, law, path):
+    for name, value in overrides.items():
+        if not hasattr(parameters, name):
+            raise ValueError(f"admittance override '{path}{name}': the {law} law's parameters have no such field")
+        if isinstance(value, dict):
+            part = getattr(parameters, name)
+            _override(part, value, law, f"{path}{name}.")
+            value = part
+        setattr(parameters, name, value)
+
+
 def prepare(spec):
     """What a door trial starts from, drawn in the trial's order from its seed: the layout (true box and
     map), the scene and its sensors (spec's sensing), the controller on the paper's q0 (the law's paper
-    parameters, or spec's admittance: parameters of that law), the sequencer's plan from the estimated
+    parameters, with spec's admittance overrides: see law_parameters), the sequencer's plan from the estimated
     door, and the handle as seen (offset = observed bar - planned grasp point)."""
     import types
 
     import vamm
     import vamm.sim
-
-    from .hand_guiding import admittance_parameters
 
     cfg, index, law = spec["config"], spec["index"], spec["law"]
     dc = cfg["door"]
@@ -105,7 +126,7 @@ def prepare(spec):
     q = sim.measurement.q
     pose0 = wmm.ee_pose(q)
     p0, quat0 = pose0[:3, 3].copy(), common.quat_from_matrix(pose0[:3, :3])
-    gains = spec["admittance"] if "admittance" in spec else admittance_parameters(law)
+    gains = law_parameters(law, spec.get("admittance"))
     controller = vamm.Controller(wmm, gains, base_rows=dc["base_rows"],
                                  ee_tracking_gain=dc["ee_tracking_gain"],
                                  base_tracking_gain=dc["base_tracking_gain"])
@@ -152,7 +173,8 @@ def ee_reference(setup, approach_start):
 
 def trial(spec):
     """One door trial. spec: config, name, index (scenario), law, seed, trial, and optionally sensing
-    (one of SENSING; default "default") and admittance (the law's parameters; default the paper's)."""
+    (one of SENSING; default "default") and admittance (overrides of the law's paper parameters, as
+    law_parameters takes them)."""
     import vamm
 
     cfg = spec["config"]
