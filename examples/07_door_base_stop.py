@@ -26,7 +26,8 @@ OFFSETS_M = (0.10, 0.15, 0.175, 0.20, 0.25)
 UNSTABLE = ((0.175, 0, 1), (0.20, 0, 0))  # (stop, scenario index, trial) of the trials that go unstable
 
 
-DAMPING_VARIANTS = [  # (title, law, overrides of the law's paper parameters, as door.law_parameters takes them)
+# (title, law, overrides of the law's paper parameters, as door.law_parameters takes them)
+DAMPING_VARIANTS = [
     ("variable law, Sec. 4.3", "variable", {}),
     ("translational beta2 = 0", "variable", {"translational": {"beta2": 0.0}}),
     ("rotational beta2 = 0", "variable", {"rotational": {"beta2": 0.0}}),
@@ -43,9 +44,9 @@ ROTATIONAL_B_MIN = (1.0, 2.5)  # N m s/rad: Sec. 4.3's, and the one that opened 
 def spec(offset, scenario, trial, sensing="default", law="variable", seed=SEED):
     cfg = copy.deepcopy(config.CONFIG)
     cfg["door"]["base_hinge_offset_m"] = offset
-    seed = common.trial_seeds(seed, "door", 3 * TRIALS)[scenario * TRIALS + trial]
+    trial_seed = common.trial_seeds(seed, "door", 3 * TRIALS)[scenario * TRIALS + trial]
     return {"config": cfg, "name": f"scenario{scenario + 1}", "index": scenario, "law": law,
-            "seed": seed, "trial": trial, "sensing": sensing}
+            "seed": trial_seed, "trial": trial, "sensing": sensing}
 
 
 def print_table(header, rows):

@@ -176,7 +176,7 @@ def test_the_torque_sigma_correlation_of_a_line_is_minus_one():
     assert np.isnan(door.sigma_torque_correlation(line[:2]))  # too few trials
 
 
-def test_admittance_overrides_replace_only_the_named_fields_and_pickle():
+def test_admittance_overrides_replace_only_the_named_fields_and_pickle(tmp_path):
     """A door spec's admittance overrides (door.law_parameters) set exactly the fields they name, the
     others keep Sec. 4.3's values (beta2 = 30, b_min = 100 for position, Table 2's M, B, K), and the spec
     stays plain data that a process pool or a cluster can take."""
@@ -191,6 +191,14 @@ def test_admittance_overrides_replace_only_the_named_fields_and_pickle():
     np.testing.assert_array_equal(p.nominal.rotational.stiffness, [10.0] * 3)
     with pytest.raises(ValueError, match="'rotational.b_min'"):
         door.law_parameters("fixed", {"rotational": {"b_min": 2.5}})  # fixed gains have no floor
+    # The same overrides from a --config TOML file, per law: the fixed law keeps Table 2.
+    from vamm.experiments import common
+
+    (tmp_path / "floor.toml").write_text("[door.admittance.variable.rotational]\nb_min = 2.5\n")
+    overrides = common.load_config(tmp_path / "floor.toml")["door"]["admittance"]
+    assert door.law_parameters("variable", overrides.get("variable")).rotational.b_min == 2.5
+    np.testing.assert_array_equal(door.law_parameters("fixed", overrides.get("fixed")).rotational.damping,
+                                  [5.0] * 3)
 
 
 def short_tracking(executor, tmp_path):

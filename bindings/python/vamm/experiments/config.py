@@ -110,5 +110,9 @@ CONFIG = {
         "success_door_angle_deg": 30.0,
         # Oscillation of the force in D-E: peak-to-peak of the part above 2 Hz (paper: below 5 N, 0.2 N m).
         "oscillation_cutoff_hz": 2.0,
+        # Overrides of each law's paper parameters (Sec. 4.3, Table 2) per law name, nested as
+        # door.law_parameters takes them; in a TOML file e.g. [door.admittance.variable.rotational]
+        # b_min = 2.5. None by default: the paper's laws.
+        "admittance": {},
     },
 }

@@ -94,7 +94,8 @@ def law_parameters(law, overrides=None):
 def _override(parameters, overrides, law, path):
     for name, value in overrides.items():
         if not hasattr(parameters, name):
-            raise ValueError(f"admittance override '{path}{name}': the {law} law's parameters have no such field")
+            raise ValueError(f"admittance override '{path}{name}': "
+                             f"the {law} law's parameters have no such field")
         if isinstance(value, dict):
             part = getattr(parameters, name)
             _override(part, value, law, f"{path}{name}.")
@@ -105,8 +106,9 @@ def _override(parameters, overrides, law, path):
 def prepare(spec):
     """What a door trial starts from, drawn in the trial's order from its seed: the layout (true box and
     map), the scene and its sensors (spec's sensing), the controller on the paper's q0 (the law's paper
-    parameters, with spec's admittance overrides: see law_parameters), the sequencer's plan from the estimated
-    door, and the handle as seen (offset = observed bar - planned grasp point)."""
+    parameters with spec's, else the configuration's, admittance overrides: see law_parameters), the
+    sequencer's plan from the estimated door, and the handle as seen (offset = observed bar - planned
+    grasp point)."""
     import types
 
     import vamm
@@ -126,7 +128,7 @@ def prepare(spec):
     q = sim.measurement.q
     pose0 = wmm.ee_pose(q)
     p0, quat0 = pose0[:3, 3].copy(), common.quat_from_matrix(pose0[:3, :3])
-    gains = law_parameters(law, spec.get("admittance"))
+    gains = law_parameters(law, spec.get("admittance", dc["admittance"].get(law)))
     controller = vamm.Controller(wmm, gains, base_rows=dc["base_rows"],
                                  ee_tracking_gain=dc["ee_tracking_gain"],
                                  base_tracking_gain=dc["base_tracking_gain"])
@@ -174,7 +176,7 @@ def ee_reference(setup, approach_start):
 def trial(spec):
     """One door trial. spec: config, name, index (scenario), law, seed, trial, and optionally sensing
     (one of SENSING; default "default") and admittance (overrides of the law's paper parameters, as
-    law_parameters takes them)."""
+    law_parameters takes them; default the configuration's door.admittance for the law)."""
     import vamm
 
     cfg = spec["config"]
