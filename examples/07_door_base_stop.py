@@ -8,8 +8,8 @@ Jacobian over phases D-E, for the first trial of each scenario of ``python -m va
 --ablation runs the scenario 1 trial that goes unstable with the stop at 0.175 m under every sensing
 variant of door.SENSING, and --damping the two trials that go unstable (0.175 and 0.20 m) with the
 variable law's force-dependent damping (eq. 15-16) changed one weight at a time, and with fixed gains.
---floor runs every variable-law trial of seeds 1-5 at those two stops with the paper's rotational
-b_min and with a higher one (240 trials; --jobs workers).
+--floor runs every variable-law trial of seeds 1-5 at the default stop and at those two with the
+paper's rotational b_min and with higher ones (720 trials; --jobs workers).
 Exits non-zero unless every dry run completes the plan and tracks it."""
 
 import argparse
@@ -36,9 +36,9 @@ DAMPING_VARIANTS = [
 ]
 
 
-FLOOR_STOPS_M = (0.175, 0.20)
+FLOOR_STOPS_M = (0.10, 0.175, 0.20)  # the default stop and the cliff's two
 FLOOR_SEEDS = (1, 2, 3, 4, 5)
-ROTATIONAL_B_MIN = (1.0, 2.5)  # N m s/rad: Sec. 4.3's, and the one that opened both unstable trials
+ROTATIONAL_B_MIN = (1.0, 1.5, 2.0, 2.5)  # N m s/rad: from Sec. 4.3 up to 2.5, which opened both
 
 
 def spec(offset, scenario, trial, sensing="default", law="variable", seed=SEED):
@@ -123,7 +123,7 @@ def main(argv=None):
     parser.add_argument("--trials", action="store_true", help="also run the trials in the simulator")
     parser.add_argument("--ablation", action="store_true", help="one unstable trial, each sensing variant")
     parser.add_argument("--damping", action="store_true", help="the unstable trials, the damping changed")
-    parser.add_argument("--floor", action="store_true", help="seeds 1-5 at the cliff, two rotational b_min")
+    parser.add_argument("--floor", action="store_true", help="seeds 1-5, 3 stops, 4 rotational b_min")
     parser.add_argument("--jobs", type=int, default=None, help="worker processes for --floor")
     args = parser.parse_args(argv)
     rows, ok = dry_run_rows(args.trials)
