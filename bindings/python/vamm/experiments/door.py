@@ -116,6 +116,9 @@ def prepare(spec):
 
     cfg, index, law = spec["config"], spec["index"], spec["law"]
     dc = cfg["door"]
+    unknown = sorted(set(dc["admittance"]) - {"fixed", "energy_tank", "variable"})
+    if unknown:
+        raise ValueError(f"door.admittance: no law '{unknown[0]}' (fixed, energy_tank or variable)")
     rng = np.random.default_rng(spec["seed"])
     true_box, mapped_box = layout(cfg, index, rng)
     size = dc["obstacle_size_m"]
