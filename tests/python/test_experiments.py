@@ -195,11 +195,11 @@ def test_admittance_overrides_replace_only_the_named_fields_and_pickle(tmp_path)
     from vamm.experiments import common
 
     (tmp_path / "floor.toml").write_text("[door.admittance.variable.rotational]\nb_min = 2.5\n")
-    overrides = common.load_config(tmp_path / "floor.toml")["door"]["admittance"]
+    cfg = common.load_config(tmp_path / "floor.toml")
+    overrides = cfg["door"]["admittance"]
     assert door.law_parameters("variable", overrides.get("variable")).rotational.b_min == 2.5
     np.testing.assert_array_equal(door.law_parameters("fixed", overrides.get("fixed")).rotational.damping,
                                   [5.0] * 3)
-    cfg = common.load_config(tmp_path / "floor.toml")
     cfg["door"]["admittance"] = {"varaible": {"rotational": {"b_min": 2.5}}}  # a misspelt law
     with pytest.raises(ValueError, match="no law 'varaible'"):
         door.prepare({"config": cfg, "name": "scenario1", "index": 0, "law": "variable", "seed": 1, "trial": 0})

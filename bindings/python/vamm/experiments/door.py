@@ -12,6 +12,7 @@ it: their radius stays 3 cm too long and the admittance has to absorb the differ
 import numpy as np
 
 from . import common
+from .hand_guiding import LAWS, admittance_parameters
 
 PAPER = {  # Table 5 (mean ± std over 4 trials); the text bounds the forces (< 30 N, < 0.6 N m)
     "scenario1": {"peak_mb_error_mm": [0.62, 0.11], "rms_mb_error_mm": [0.37, 0.07],
@@ -84,8 +85,6 @@ def law_parameters(law, overrides=None):
     {"rotational": {"b_min": 2.5}} for the variable law's eq. 16 floor on B_O, or {"gamma": 0.3}. Plain
     data rather than a parameters object, so that a spec carrying it pickles and runs on any Executor.
     An unknown field raises ValueError naming it."""
-    from .hand_guiding import admittance_parameters
-
     parameters = admittance_parameters(law)
     _override(parameters, overrides or {}, law, "")
     return parameters
@@ -116,9 +115,9 @@ def prepare(spec):
 
     cfg, index, law = spec["config"], spec["index"], spec["law"]
     dc = cfg["door"]
-    unknown = sorted(set(dc["admittance"]) - {"fixed", "energy_tank", "variable"})
+    unknown = sorted(set(dc["admittance"]) - set(LAWS))
     if unknown:
-        raise ValueError(f"door.admittance: no law '{unknown[0]}' (fixed, energy_tank or variable)")
+        raise ValueError(f"door.admittance: no law '{unknown[0]}' ({', '.join(LAWS)})")
     rng = np.random.default_rng(spec["seed"])
     true_box, mapped_box = layout(cfg, index, rng)
     size = dc["obstacle_size_m"]
