@@ -271,6 +271,8 @@ void bind_sequencer(py::module_& m) {
       .def_readwrite("approach_duration", &P::approach_duration)
       .def_readwrite("grasp_duration", &P::grasp_duration)
       .def_readwrite("grasp_timeout", &P::grasp_timeout)
+      .def_readwrite("grasp_attempts", &P::grasp_attempts, "closings of the gripper before a miss aborts")
+      .def_readwrite("reobserve_duration", &P::reobserve_duration, "rest at the pre-grasp pose after a miss")
       .def_readwrite("release_timeout", &P::release_timeout)
       .def_readwrite("base_follow_fraction", &P::base_follow_fraction);
 
@@ -306,6 +308,11 @@ void bind_sequencer(py::module_& m) {
       .def_property_readonly("time", &S::time)
       .def_property_readonly("phase_time", &S::phase_time)
       .def_property_readonly("finished", &S::finished)
+      .def_property_readonly("grasp_attempt", &S::grasp_attempt, "the grasp attempt under way (1, 2, ...)")
+      .def_property_readonly("retrying", &S::retrying, "B is a re-approach after a missed grasp")
+      .def_property_readonly(
+          "reobserve_start", &S::reobserve_start,
+          "start of the latest re-approach's rest at the pre-grasp pose (0 before any miss)")
       .def_property_readonly("ee_position", [](const S& s) -> Vec3 { return s.ee_pose().position; })
       .def_property_readonly("ee_orientation", [](const S& s) { return to_wxyz(s.ee_pose().orientation); })
       .def_property_readonly("ee_twist", [](const S& s) -> Vec6 { return s.ee_twist(); })

@@ -65,6 +65,8 @@ void bind_config(py::module_& sim) {
       .def_readwrite("planned_door", &C::planned_door, "vamm.DoorParameters of the estimated door")
       .def_readwrite("perception_offset", &C::perception_offset,
                      "observed bar - planned grasp point (3,) [m]")
+      .def_readwrite("later_perception_offsets", &C::later_perception_offsets,
+                     "the handle as seen again before grasp attempts 2, 3, ... (list of (3,)) [m]")
       .def_readwrite("mapped_obstacles", &C::mapped_obstacles, "list of vamm.GroundBox (the robot's map)")
       .def_readwrite("sequencer", &C::sequencer, "vamm.DoorSequencerParameters")
       .def_readwrite("law", &C::law)

@@ -8,12 +8,17 @@
 //
 // A ends, and B ends, on time (A is the base path up to its last leg; B is the last leg with the
 // end-effector's move to the pre-grasp pose, then the insertion onto the bar). C waits for the grasp to
-// engage (and for the gripper's closing time), and gives up after a timeout. D presses the lever; E
-// starts once the latch has let go (the caller's event: lever past the release angle, or a latch
-// sensor) or, failing that, a timeout after the press arc has ended. E swings the door with the lever
-// held down while the base follows a fraction of the grasp point's planar motion due to the swing (the
-// paper's base "planned to follow the EE's motion"). Every hand-over is at rest except D -> E when the latch
-// lets go early, where the lever keeps its own timing, so the reference velocity is continuous throughout.
+// engage (and for the gripper's closing time); a grasp that has not engaged by the timeout is a miss. A
+// real gripper misses when the handle is not where the robot saw it (the perception error exceeds the
+// jaws' capture): after a miss the end-effector backs out to the pre-grasp pose along the insertion
+// reversed, rests there for reobserve_duration while the caller looks at the handle again, and inserts
+// anew (phase B again, at rest at both ends), up to grasp_attempts closings before the task is Aborted.
+// D presses the lever; E starts once the latch has let go (the caller's event: lever past the release
+// angle, or a latch sensor) or, failing that, a timeout after the press arc has ended. E swings the
+// door with the lever held down while the base follows a fraction of the grasp point's planar motion
+// due to the swing (the paper's base "planned to follow the EE's motion"). Every hand-over is at rest
+// except D -> E when the latch lets go early, where the lever keeps its own timing, so the reference
+// velocity is continuous throughout.
 #include <cmath>
 #include <cstdint>
 
@@ -83,7 +88,9 @@ struct DoorSequencerParameters {
   BasePathParameters<Scalar> base_path;
   Scalar approach_duration = Scalar(4.0);     // least time of B's move to the pre-grasp pose [s]
   Scalar grasp_duration = Scalar(1.0);        // the gripper's closing time: C lasts at least this [s]
-  Scalar grasp_timeout = Scalar(6.0);         // C without an engaged grasp -> Aborted [s]
+  Scalar grasp_timeout = Scalar(6.0);         // C without an engaged grasp by then: a miss [s]
+  int grasp_attempts = 2;                     // closings of the gripper (C) before a miss aborts the task
+  Scalar reobserve_duration = Scalar(1.0);    // after a miss, the rest at the pre-grasp pose [s]
   Scalar release_timeout = Scalar(2.0);       // after the press arc, E starts even without the event [s]
   Scalar base_follow_fraction = Scalar(0.5);  // share of the EE's planar motion in E that the base takes
 
@@ -99,6 +106,10 @@ struct DoorSequencerParameters {
     if (!(grasp_timeout >= grasp_duration) || !std::isfinite(grasp_timeout))
       return Validation::failure("grasp_timeout", double(grasp_timeout),
                                  "must be finite and >= grasp_duration");
+    if (!(grasp_attempts >= 1))
+      return Validation::failure("grasp_attempts", double(grasp_attempts), "must be >= 1");
+    if (!(reobserve_duration >= Scalar(0)) || !std::isfinite(reobserve_duration))
+      return Validation::failure("reobserve_duration", double(reobserve_duration), "must be finite and >= 0");
     if (!(release_timeout >= Scalar(0)) || !std::isfinite(release_timeout))
       return Validation::failure("release_timeout", double(release_timeout), "must be finite and >= 0");
     if (!(base_follow_fraction >= Scalar(0)) || !(base_follow_fraction <= Scalar(1)))
@@ -165,6 +176,9 @@ class DoorSequencer {
     time_ = Scalar(0);
     grasp_seen_ = false;
     latch_seen_ = false;
+    grasp_attempt_ = 1;
+    retrying_ = false;
+    reobserve_start_ = Scalar(0);
     enter(avoid_end_ > Scalar(0) ? DoorPhase::Avoid : DoorPhase::Approach, Scalar(0));
     compute_references();
     return PlanStatus::Ok;
@@ -187,6 +201,12 @@ class DoorSequencer {
   Scalar time() const noexcept { return time_; }
   Scalar phase_time() const noexcept { return time_ - phase_start_; }
   bool finished() const noexcept { return phase_ == DoorPhase::Done || phase_ == DoorPhase::Aborted; }
+  // The grasp attempt under way (1 until the first miss), and whether B is a re-approach after a miss.
+  int grasp_attempt() const noexcept { return grasp_attempt_; }
+  bool retrying() const noexcept { return retrying_; }
+  // When the latest re-approach's rest at the pre-grasp pose began (0 before any miss): the caller
+  // blends its new sight of the handle into the reference over [reobserve_start, + reobserve_duration].
+  Scalar reobserve_start() const noexcept { return reobserve_start_; }
 
   const Pose<Scalar>& ee_pose() const noexcept { return ee_pose_; }
   const Twist<Scalar>& ee_twist() const noexcept { return ee_twist_; }
@@ -238,13 +258,23 @@ class DoorSequencer {
   // the event (so that their motion starts from rest at the pose the previous phase holds).
   void advance_phase() noexcept {
     if (phase_ == DoorPhase::Avoid && time_ >= avoid_end_) enter(DoorPhase::Approach, avoid_end_);
-    if (phase_ == DoorPhase::Approach && time_ >= approach_end_) enter(DoorPhase::Grasp, approach_end_);
+    if (phase_ == DoorPhase::Approach && time_ >= approach_end()) {
+      enter(DoorPhase::Grasp, approach_end());
+      retrying_ = false;
+    }
     if (phase_ == DoorPhase::Grasp) {
       if (grasp_seen_ && phase_time() >= parameters_.grasp_duration) {
         enter(DoorPhase::Press, time_);
         press_start_ = time_;
       } else if (phase_time() >= parameters_.grasp_timeout) {
-        enter(DoorPhase::Aborted, time_);
+        if (grasp_attempt_ >= parameters_.grasp_attempts) {
+          enter(DoorPhase::Aborted, time_);
+          return;
+        }
+        ++grasp_attempt_;
+        retrying_ = true;
+        enter(DoorPhase::Approach, time_);
+        reobserve_start_ = time_ + parameters_.trajectory.insert_duration;
         return;
       }
     }
@@ -263,8 +293,10 @@ class DoorSequencer {
   void compute_references() noexcept {
     switch (phase_) {
       case DoorPhase::Avoid:
-      case DoorPhase::Approach:
         travel_references();
+        break;
+      case DoorPhase::Approach:
+        retrying_ ? reapproach_references() : travel_references();
         break;
       case DoorPhase::Grasp:
         ee_pose_ = trajectory_.grasp_pose();
@@ -316,6 +348,28 @@ class DoorSequencer {
     ee_twist_.template tail<3>() = turn.template tail<3>();
   }
 
+  // The end of B: planned for the first approach; for a re-approach after a miss, the back-out, the rest
+  // and the new insertion.
+  Scalar approach_end() const noexcept {
+    if (!retrying_) return approach_end_;
+    return reobserve_start_ + parameters_.reobserve_duration + parameters_.trajectory.insert_duration;
+  }
+
+  // B after a miss: grasp -> pre-grasp along the insertion reversed, the rest, pre-grasp -> grasp again;
+  // the base waits at its goal.
+  void reapproach_references() noexcept {
+    const Scalar reinsert_start = reobserve_start_ + parameters_.reobserve_duration;
+    if (time_ < reinsert_start) {
+      // The insertion played backwards: its elapsed time runs from insert_duration down to 0 (and below,
+      // at rest at the pre-grasp pose, during the rest).
+      trajectory_.insertion(reobserve_start_ - time_, ee_pose_, ee_twist_);
+      ee_twist_ = -ee_twist_;
+    } else {
+      trajectory_.insertion(time_ - reinsert_start, ee_pose_, ee_twist_);
+    }
+    hold_base_at_goal();
+  }
+
   // C, D, E: the base waits at its goal; in E it follows a fraction of the end-effector's planar motion.
   void arc_references() noexcept {
     const Scalar press_elapsed = time_ - press_start_;
@@ -361,6 +415,9 @@ class DoorSequencer {
   Scalar swing_start_ = Scalar(0);
   bool grasp_seen_ = false;
   bool latch_seen_ = false;
+  int grasp_attempt_ = 1;
+  bool retrying_ = false;
+  Scalar reobserve_start_ = Scalar(0);
 
   Pose<Scalar> ee_pose_;
   Twist<Scalar> ee_twist_ = Twist<Scalar>::Zero();

@@ -210,10 +210,23 @@ TEST_CASE("door sequencer: timeouts", "[door_sequencer]") {
   REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
   std::vector<Sample> log = run(sequencer, no_grasp, 120.0);
   CHECK(sequencer.phase() == Phase::Aborted);
-  CHECK(first_time(log, Phase::Aborted) - first_time(log, Phase::Grasp) ==
-        Approx(sequencer.parameters().grasp_timeout).margin(2 * kDt));
+  // Two closings (the default): C's timeout, the re-approach (back out, rest, insert), C's timeout.
+  const auto& q = sequencer.parameters();
+  CHECK(sequencer.grasp_attempt() == 2);
+  CHECK(
+      first_time(log, Phase::Aborted) - first_time(log, Phase::Grasp) ==
+      Approx(2 * q.grasp_timeout + 2 * q.trajectory.insert_duration + q.reobserve_duration).margin(3 * kDt));
   CHECK(log.back().ee_twist.norm() == 0.0);
   CHECK(log.back().base_rate.norm() == 0.0);
+  // One closing: the first miss aborts.
+  vamm::DoorSequencerParameters<double> once;
+  once.grasp_attempts = 1;
+  Sequencer single{vamm::Door<double>(), once};
+  REQUIRE(single.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  log = run(single, no_grasp, 120.0);
+  CHECK(single.phase() == Phase::Aborted);
+  CHECK(first_time(log, Phase::Aborted) - first_time(log, Phase::Grasp) ==
+        Approx(once.grasp_timeout).margin(2 * kDt));
 
   // The grasp engages but the latch never reports: E starts release_timeout after the press arc.
   const auto grasp_only = [](const Sequencer& s) {
@@ -227,6 +240,82 @@ TEST_CASE("door sequencer: timeouts", "[door_sequencer]") {
   const auto& p = sequencer.parameters();
   CHECK(first_time(log, Phase::Push) - first_time(log, Phase::Press) ==
         Approx(p.trajectory.press_duration + p.release_timeout).margin(2 * kDt));
+}
+
+TEST_CASE("door sequencer: a missed grasp backs out to the pre-grasp pose, rests and inserts again",
+          "[door_sequencer]") {
+  // The first closing misses (as when the handle is not where it was seen); the second engages.
+  const auto second_closing = [](const Sequencer& s) {
+    vamm::DoorEvents e = ideal_events(s);
+    e.grasp_engaged = e.grasp_engaged && s.grasp_attempt() == 2;
+    return e;
+  };
+  Sequencer sequencer{vamm::Door<double>()};
+  sequencer.add_obstacle(obstacle(-0.35));
+  REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  std::vector<Sample> log;
+  std::vector<bool> retrying;
+  log.push_back({sequencer.time(), sequencer.phase(), sequencer.ee_pose(), sequencer.ee_twist(),
+                 sequencer.base_pose(), sequencer.base_rate()});
+  retrying.push_back(sequencer.retrying());
+  while (sequencer.time() < 120.0 && !sequencer.finished()) {
+    REQUIRE(sequencer.update(second_closing(sequencer), kDt) == vamm::Status::Ok);
+    log.push_back({sequencer.time(), sequencer.phase(), sequencer.ee_pose(), sequencer.ee_twist(),
+                   sequencer.base_pose(), sequencer.base_rate()});
+    retrying.push_back(sequencer.retrying());
+  }
+  REQUIRE(sequencer.phase() == Phase::Done);
+  CHECK(sequencer.grasp_attempt() == 2);
+  std::vector<Phase> order;
+  for (const Sample& s : log)
+    if (order.empty() || order.back() != s.phase) order.push_back(s.phase);
+  CHECK(order == std::vector<Phase>{Phase::Avoid, Phase::Approach, Phase::Grasp, Phase::Approach,
+                                    Phase::Grasp, Phase::Press, Phase::Push, Phase::Done});
+
+  const auto& p = sequencer.parameters();
+  const vamm::Door<double>& door = sequencer.door();
+  const Vec3 grasp = door.grasp_position(0, 0);
+  const Vec3 pregrasp = grasp - p.trajectory.pregrasp_distance * door.push_direction();
+  const double miss = first_time(log, Phase::Grasp) + p.grasp_timeout;  // the first C's end
+  const double rest = miss + p.trajectory.insert_duration;
+  const double reinsert = rest + p.reobserve_duration;
+  CHECK(sequencer.reobserve_start() == Approx(rest).margin(2 * kDt));
+  double worst_jump = 0.0, worst_mismatch = 0.0, worst_rest = 0.0, worst_base = 0.0;
+  double second_c = -1.0;
+  bool flagged = true;  // retrying() all through the re-approach
+  for (std::size_t k = 1; k < log.size(); ++k) {
+    const Sample& a = log[k - 1];
+    const Sample& b = log[k];
+    worst_jump = std::max(worst_jump, (b.ee_twist - a.ee_twist).norm());
+    Twist change;
+    change.head<3>() = (b.ee.position - a.ee.position) / kDt;
+    change.tail<3>() = vamm::quat_log(vamm::error_quaternion(b.ee.orientation, a.ee.orientation)) / kDt;
+    worst_mismatch = std::max(worst_mismatch, (change - 0.5 * (a.ee_twist + b.ee_twist)).norm());
+    if (b.t > miss + 2 * kDt && b.phase == Phase::Approach) {
+      flagged = flagged && retrying[k];
+      // The base waits at its goal; the tool moves along the push direction only.
+      worst_base =
+          std::max(worst_base, (b.base.head<2>() - sequencer.base_goal()).norm() + b.base_rate.norm());
+      const Vec3 off = b.ee.position - grasp;
+      worst_base =
+          std::max(worst_base, (off - off.dot(door.push_direction()) * door.push_direction()).norm());
+      if (b.t > rest + kDt && b.t < reinsert - kDt)
+        worst_rest = std::max(worst_rest, (b.ee.position - pregrasp).norm() + b.ee_twist.norm());
+    }
+    if (a.phase == Phase::Approach && b.phase == Phase::Grasp && b.t > miss) {
+      second_c = b.t;
+      CHECK((b.ee.position - grasp).norm() < 1e-9);
+      CHECK(b.ee_twist.norm() == 0.0);
+      CHECK_FALSE(retrying[k]);
+    }
+  }
+  CHECK(worst_jump < 2e-3);  // at rest at both ends of the re-approach: no jump in the reference rate
+  CHECK(worst_mismatch < 1e-5);
+  CHECK(flagged);
+  CHECK(worst_rest < 1e-9);
+  CHECK(worst_base < 1e-9);
+  CHECK(second_c == Approx(reinsert + p.trajectory.insert_duration).margin(2 * kDt));
+  CHECK(first_time(log, Phase::Press) - miss > 0.0);
 }
 
 TEST_CASE("door sequencer: bad inputs leave the state alone and zero the rates", "[door_sequencer]") {
@@ -260,6 +349,13 @@ TEST_CASE("door sequencer: bad inputs leave the state alone and zero the rates",
   p = vamm::DoorSequencerParameters<double>();
   p.grasp_timeout = 0.5;  // shorter than the gripper's closing time
   CHECK(std::string(p.validate().field) == "grasp_timeout");
+  p = vamm::DoorSequencerParameters<double>();
+  p.grasp_attempts = 0;
+  CHECK(std::string(p.validate().field) == "grasp_attempts");
+  CHECK_THROWS_WITH(Sequencer(vamm::Door<double>(), p), Catch::Contains("grasp_attempts = 0"));
+  p = vamm::DoorSequencerParameters<double>();
+  p.reobserve_duration = std::nan("");
+  CHECK(std::string(p.validate().field) == "reobserve_duration");
   CHECK(vamm::phase_letter(Phase::Press) == 'D');
   CHECK(std::string(vamm::to_string(Phase::Push)) == "push");
 }

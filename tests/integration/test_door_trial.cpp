@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "vamm/sim/door_trial.hpp"
 
@@ -107,6 +108,12 @@ TEST_CASE("a door trial refuses a bad configuration, naming the field") {
   config.perception_offset.y() = INFINITY;
   refused(config, "perception_offset");
   config = DoorTrialConfig::paper();
+  config.later_perception_offsets = {Eigen::Vector3d(0.0, std::nan(""), 0.0)};
+  refused(config, "later_perception_offsets");
+  config = DoorTrialConfig::paper();
+  config.sequencer.grasp_attempts = 0;
+  refused(config, "grasp_attempts = 0");
+  config = DoorTrialConfig::paper();
   config.ee_tracking_gain = 0.0;
   refused(config, "ee_tracking_gain = 0");
   config = DoorTrialConfig::paper();
@@ -122,4 +129,41 @@ TEST_CASE("a door trial refuses a bad configuration, naming the field") {
   config = DoorTrialConfig::paper();
   config.mapped_obstacles[0].center = Eigen::Vector2d::Zero();
   refused(config, "mapped_obstacles");
+}
+
+TEST_CASE("a door trial whose first sight of the handle is 2 cm off misses, looks again and opens the door") {
+  // 2 cm along the panel: twice the gripper's capture distance (the scene's vamm_grasp_tolerance), so the
+  // first closing cannot engage; the second sight, from the pre-grasp pose, is exact.
+  DoorTrialConfig config = DoorTrialConfig::paper();
+  const Eigen::Vector3d exact = config.perception_offset;
+  config.perception_offset += 0.02 * vamm::Door<double>().panel_direction(0.0);
+  config.later_perception_offsets = {exact};
+  Simulation sim = door_scene(3);
+  const vamm::sim::DoorTrialResult result = vamm::sim::run_door_trial(sim, config);
+  const vamm::sim::TrialLog& log = result.log;
+  INFO(log.message);
+  REQUIRE(vamm::ok(log.status));
+  // Phase order A B C B C D E: the re-approach after the miss, then the task as usual.
+  std::vector<DoorPhase> order;
+  for (DoorPhase p : result.phase)
+    if (order.empty() || order.back() != p) order.push_back(p);
+  CHECK(order == std::vector<DoorPhase>{DoorPhase::Avoid, DoorPhase::Approach, DoorPhase::Grasp,
+                                        DoorPhase::Approach, DoorPhase::Grasp, DoorPhase::Press,
+                                        DoorPhase::Push});
+  CHECK(result.final_phase == DoorPhase::Done);
+  // The weld engaged only in the second C, and the task then meets Table 5's criteria.
+  const auto second_b = std::find(std::find(result.phase.begin(), result.phase.end(), DoorPhase::Grasp),
+                                  result.phase.end(), DoorPhase::Approach) -
+                        result.phase.begin();
+  const auto engaged = std::find(log.grasped.begin(), log.grasped.end(), 1) - log.grasped.begin();
+  CHECK(engaged > second_b);
+  CHECK(result.max_door_angle() >= 30.0 * kDegree);
+  CHECK(result.success());
+
+  // With one closing (the paper's single attempt) the same miss aborts the task in C, never grasped.
+  config.sequencer.grasp_attempts = 1;
+  const vamm::sim::DoorTrialResult single = vamm::sim::run_door_trial(sim, config);
+  CHECK(single.final_phase == DoorPhase::Aborted);
+  CHECK(std::count(single.log.grasped.begin(), single.log.grasped.end(), 1) == 0);
+  CHECK_FALSE(single.success());
 }

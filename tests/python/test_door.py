@@ -148,6 +148,48 @@ def test_sequencer_runs_phases_a_to_e_with_continuous_references():
     assert sequencer.update(float("nan")) == vamm.Status.INVALID_TIME_STEP
 
 
+def test_sequencer_retries_a_missed_grasp_from_the_pregrasp_pose():
+    door = vamm.Door()
+    sequencer = vamm.DoorSequencer(door)
+    ee_position = np.array([0.738, -0.025, 1.195])
+    ee_orientation = np.array([math.sqrt(0.5), 0.0, math.sqrt(0.5), 0.0])
+    assert sequencer.plan(ee_position, ee_orientation, [0.0, 0.0, 0.0]) == vamm.PlanStatus.OK
+    p = sequencer.parameters
+    # The pre-grasp pose, computed here: pregrasp_distance back from the grasp point against the push.
+    pregrasp = door.grasp_position(0.0, 0.0) - p.trajectory.pregrasp_distance * np.asarray(door.push_direction())
+    dt, letters, miss, rest_positions = 1e-3, [], None, []
+    while not sequencer.finished and sequencer.time < 120.0:
+        # The gripper engages only on its second closing (the first sight of the handle was off).
+        engaged = sequencer.grasp_attempt == 2 and sequencer.phase == vamm.DoorPhase.GRASP
+        released = door.lever_past_release(sequencer.lever_reference)
+        previous = sequencer.phase
+        assert sequencer.update(dt, engaged, released) == vamm.Status.OK
+        if previous == vamm.DoorPhase.GRASP and sequencer.phase == vamm.DoorPhase.APPROACH:
+            miss = sequencer.time
+            assert sequencer.retrying and sequencer.grasp_attempt == 2
+        if sequencer.retrying and sequencer.reobserve_start + dt < sequencer.time < (
+                sequencer.reobserve_start + p.reobserve_duration - dt):
+            rest_positions.append(np.asarray(sequencer.ee_position))
+        if not letters or letters[-1] != sequencer.phase.letter:
+            letters.append(sequencer.phase.letter)
+    assert sequencer.phase == vamm.DoorPhase.DONE
+    assert "".join(letters) == "BCBCDE-"
+    assert sequencer.reobserve_start == pytest.approx(miss + p.trajectory.insert_duration, abs=2 * dt)
+    assert len(rest_positions) > 0.9 * p.reobserve_duration / dt
+    np.testing.assert_allclose(rest_positions, np.tile(pregrasp, (len(rest_positions), 1)), atol=1e-12)
+    # One closing only: the same miss aborts.
+    single = vamm.DoorSequencerParameters()
+    single.grasp_attempts = 1
+    sequencer = vamm.DoorSequencer(door, single)
+    assert sequencer.plan(ee_position, ee_orientation, [0.0, 0.0, 0.0]) == vamm.PlanStatus.OK
+    while not sequencer.finished and sequencer.time < 120.0:
+        sequencer.update(dt)
+    assert sequencer.phase == vamm.DoorPhase.ABORTED and sequencer.grasp_attempt == 1
+    single.grasp_attempts = 0
+    with pytest.raises(ValueError, match="grasp_attempts"):
+        vamm.DoorSequencer(door, single)
+
+
 def test_sequencer_validation_names_the_field():
     parameters = vamm.DoorSequencerParameters()
     parameters.base_follow_fraction = 2.0

@@ -1,15 +1,18 @@
 """The door trial in C++ (vamm.sim.run_door_trial) against the Python one (vamm.experiments.door.trial):
 two independent implementations of the same sequencer loop (phases A-E, the perception carry during B,
-the tare, the gripper closing in C) on the same seed and layout must reach the same verdict, door angle and peak
-forces; and the C++ trial meets Table 5's success criteria on its own log."""
+the tare, the gripper closing in C) on the same seed and layout must reach the same verdict, door angle and
+peak forces; and the C++ trial meets Table 5's success criteria on its own log. A trial whose first sight of
+the handle is beyond the gripper's capture retries the grasp from a new sight, in both, the same way."""
+
+import copy
 
 import numpy as np
 import pytest
 
 import vamm
 import vamm.sim as vsim
+from vamm.experiments import common, door
 from vamm.experiments import config as experiment_config
-from vamm.experiments import door
 
 SEED = 7
 INDEX = 0  # scenario 1
@@ -35,17 +38,22 @@ def cpp_config(cfg, index, seed, law):
     rng = np.random.default_rng(seed)
     true_box, mapped_box = door.layout(cfg, index, rng)
     planned = door.estimated_door_parameters(cfg)
-    observed = vamm.Door().grasp_position(0.0, 0.0) + rng.normal(0.0, dc["perception_sigma_m"], 3)
+    planned_grasp = vamm.Door(planned).grasp_position(0.0, 0.0)
+    true_grasp, sigma = vamm.Door().grasp_position(0.0, 0.0), dc["perception_sigma_m"]
+    # A sight of the handle before each grasp attempt.
+    offsets = [true_grasp + rng.normal(0.0, sigma, 3) - planned_grasp for _ in range(dc["grasp_attempts"])]
     size = dc["obstacle_size_m"]
     config = vsim.DoorTrialConfig()
     config.planned_door = planned
-    config.perception_offset = observed - vamm.Door(planned).grasp_position(0.0, 0.0)
+    config.perception_offset = offsets[0]
+    config.later_perception_offsets = offsets[1:]
     config.mapped_obstacles = [vamm.GroundBox(mapped_box, [size / 2.0, size / 2.0])]
     sequencer = vamm.DoorSequencerParameters()
     trajectory = sequencer.trajectory
     trajectory.swing_angle = np.radians(dc["swing_angle_deg"])
     sequencer.trajectory = trajectory
     sequencer.base_follow_fraction = dc["base_follow_fraction"]
+    sequencer.grasp_attempts = dc["grasp_attempts"]
     config.sequencer = sequencer
     config.law = {"fixed": vsim.DoorTrialLaw.FIXED, "variable": vsim.DoorTrialLaw.VARIABLE,
                   "energy_tank": vsim.DoorTrialLaw.TANK}[law]
@@ -82,16 +90,34 @@ def as_door_log(result):
             "tool_length": np.array([result["tool_length"]])}
 
 
-@pytest.fixture(scope="module")
-def trials():
-    cfg = experiment_config.CONFIG
-    config, scene = cpp_config(cfg, INDEX, SEED, LAW)
-    sim = vsim.load(scene, seed=SEED)
+def both_trials(cfg, seed):
+    config, scene = cpp_config(cfg, INDEX, seed, LAW)
+    sim = vsim.load(scene, seed=seed)
     cpp = vsim.run_door_trial(sim, config)
     cpp["tool_length"] = sim.geometry.tool_length  # the arm's tool point, for door.metrics
-    python = door.trial({"config": cfg, "index": INDEX, "law": LAW, "seed": SEED, "name": "scenario1",
+    python = door.trial({"config": cfg, "index": INDEX, "law": LAW, "seed": seed, "name": "scenario1",
                          "trial": 0})
     return cfg, cpp, python
+
+
+@pytest.fixture(scope="module")
+def trials():
+    return both_trials(experiment_config.CONFIG, SEED)
+
+
+# `python -m vamm.experiments door --seed 10`, scenario 1, trial 0: its first sight of the handle is
+# 10.8 mm off, beyond the gripper's 1 cm capture, and its second 4.2 mm.
+MISS_SEED = common.trial_seeds(10, "door", 16)[0]
+
+
+@pytest.fixture(scope="module")
+def retried_trials():
+    return both_trials(experiment_config.CONFIG, MISS_SEED)
+
+
+def phase_order(phases):
+    phases = [int(p) for p in np.ravel(phases)]
+    return [p for k, p in enumerate(phases) if k == 0 or p != phases[k - 1]]
 
 
 def test_the_cpp_trial_meets_the_success_criteria(trials):
@@ -141,3 +167,37 @@ def test_a_bad_door_trial_configuration_is_refused_naming_the_field():
     config.tare_duration = float("nan")
     with pytest.raises(ValueError, match="tare_duration"):
         config.validate()
+
+
+def test_a_missed_grasp_is_retried_from_a_new_sight_of_the_handle(retried_trials):
+    cfg, cpp, python = retried_trials
+    log = python["log"]
+    phase, distance = log["phase"].ravel().astype(int), log["grasp_error"][:, 0]
+    # A B C, back to B (back out, look again, insert), C, D, E; '-' on the last row, Done.
+    assert phase_order(phase) == [1, 2, 3, 2, 3, 4, 5, 0]
+    assert python["success"] and python["metrics"]["final_phase"] == "done"
+    assert python["metrics"]["grasp_attempts"] == 2
+    # The scene's own grasp distance: beyond the 1 cm capture (sim/models/door.xml) through the first C,
+    # within it when the second C engaged the weld.
+    first_c = np.flatnonzero(phase == 3)
+    second_b = first_c[np.flatnonzero(np.diff(first_c) > 1)[0]]
+    assert distance[first_c[0]:second_b + 1].min() > 0.01
+    assert distance[-1] < 0.01
+    # The C++ trial, given the same sights, retries the same way and agrees with the Python one.
+    assert cpp["success"] and phase_order(cpp["phase"]) == [1, 2, 3, 2, 3, 4, 5]
+    cpp_metrics = door.metrics(as_door_log(cpp), cfg)
+    py_metrics = python["metrics"]
+    assert abs(cpp_metrics["door_angle_rad"] - py_metrics["door_angle_rad"]) < DOOR_ANGLE_TOLERANCE_RAD
+    assert cpp_metrics["peak_ee_force_n"] == pytest.approx(py_metrics["peak_ee_force_n"],
+                                                           rel=PEAK_RELATIVE_TOLERANCE)
+    assert abs(cpp_metrics["duration_s"] - py_metrics["duration_s"]) < DURATION_TOLERANCE_S
+
+
+def test_with_a_single_grasp_attempt_the_miss_aborts_the_trial():
+    cfg = copy.deepcopy(experiment_config.CONFIG)
+    cfg["door"]["grasp_attempts"] = 1  # the paper's single attempt
+    python = door.trial({"config": cfg, "index": INDEX, "law": LAW, "seed": MISS_SEED, "name": "scenario1",
+                         "trial": 0})
+    assert not python["success"] and not python["metrics"]["grasped"]
+    assert python["metrics"]["final_phase"] == "aborted"
+    assert phase_order(python["log"]["phase"]) == [1, 2, 3, 0]

@@ -93,6 +93,11 @@ CONFIG = {
         "hinge_radius_error_m": 0.03,
         "handle_height_error_m": -0.02,
         "perception_sigma_m": 0.003,
+        # Closings of the gripper before a miss aborts the trial. A miss (the perception error beyond the 1 cm
+        # capture: about 1 trial in 100 at 3 mm per axis) makes the sequencer back out to the pre-grasp
+        # pose, where the robot looks at the handle again (a new sight, independent of the first, drawn
+        # alike), and insert anew. 1 is the paper's single attempt. Two attempts fit duration_limit_s.
+        "grasp_attempts": 2,
         # The swing the plan asks for (the target: at least 30 deg opened).
         "swing_angle_deg": 40.0,
         "base_rows": [0, 1, 2],  # paper: base orientation held constant (x, y and yaw)

@@ -7,7 +7,10 @@ Estimated door and perception (config [door]): the plan's door has a hinge radiu
 handle 2 cm lower than the true one. A robot sees the handle before grasping it, so the EE reference is
 carried, during B, to the observed bar (true position plus a few mm of perception error); the hinge is
 not visible from the handle, so the lever-press and swing arcs keep the plan's geometry carried with
-it: their radius stays 3 cm too long and the admittance has to absorb the difference."""
+it: their radius stays 3 cm too long and the admittance has to absorb the difference. When the grasp
+misses (the perception error beyond the gripper's capture), the sequencer backs out to the pre-grasp
+pose, the robot looks at the handle again (a new sight, drawn like the first) and the reference moves to
+it while resting there, then inserts anew (door.grasp_attempts closings in all)."""
 
 import numpy as np
 
@@ -106,8 +109,8 @@ def prepare(spec):
     """What a door trial starts from, drawn in the trial's order from its seed: the layout (true box and
     map), the scene and its sensors (spec's sensing), the controller on the paper's q0 (the law's paper
     parameters with spec's, else the configuration's, admittance overrides: see law_parameters), the
-    sequencer's plan from the estimated door, and the handle as seen (offset = observed bar - planned
-    grasp point)."""
+    sequencer's plan from the estimated door, and the handle as seen before each grasp attempt (offsets[a]
+    = observed bar - planned grasp point, door.grasp_attempts of them)."""
     import types
 
     import vamm
@@ -143,6 +146,7 @@ def prepare(spec):
     trajectory.swing_angle = np.radians(dc["swing_angle_deg"])
     parameters.trajectory = trajectory
     parameters.base_follow_fraction = dc["base_follow_fraction"]
+    parameters.grasp_attempts = dc["grasp_attempts"]
     sequencer = vamm.DoorSequencer(planned_door, parameters)
     sequencer.add_obstacle(vamm.GroundBox(mapped_box, [size / 2.0, size / 2.0]))
     # The base stops where the EE keeps its initial planar offset from the base at the grasp, shifted
@@ -155,24 +159,37 @@ def prepare(spec):
     plan = sequencer.plan(p0, quat0, np.asarray(q[:3]), goal)
     if not plan.ok:
         raise RuntimeError(f"door {spec['name']}: plan {plan}")
-    observed = true_door.grasp_position(0.0, 0.0) + rng.normal(0.0, dc["perception_sigma_m"], 3)
+    # The sights of the handle before each grasp attempt; the later ones are drawn after the first so that
+    # the first (and every trial whose first grasp engages) does not depend on grasp_attempts.
+    planned_grasp = planned_door.grasp_position(0.0, 0.0)
+    true_grasp, sigma = true_door.grasp_position(0.0, 0.0), dc["perception_sigma_m"]
+    offsets = [true_grasp + rng.normal(0.0, sigma, 3) - planned_grasp for _ in range(dc["grasp_attempts"])]
     return types.SimpleNamespace(
         sim=sim, wmm=wmm, controller=controller, true_door=true_door, planned_door=planned_door,
         sequencer=sequencer, trajectory=trajectory, true_box=true_box, mapped_box=mapped_box, size=size,
-        offset=observed - planned_door.grasp_position(0.0, 0.0),
+        offsets=offsets,
         approach_duration=sequencer.nominal_duration(vamm.DoorPhase.APPROACH))
 
 
 def ee_reference(setup, approach_start):
     """The EE reference position and twist of this cycle: the sequencer's, carried during B by a
-    minimum-jerk blend (from approach_start, None before B) to the observed bar."""
-    if approach_start is None:
+    minimum-jerk blend (from approach_start, None before B) to the observed bar; after a missed grasp,
+    from the last sight to the new one over the re-approach's rest at the pre-grasp pose."""
+    sequencer = setup.sequencer
+    attempt = sequencer.grasp_attempt
+    start = np.zeros(3)
+    if attempt > 1:
+        s, rate = common.minimum_jerk(sequencer.time, sequencer.reobserve_start,
+                                      sequencer.parameters.reobserve_duration)
+        start = setup.offsets[attempt - 2]
+    elif approach_start is None:
         s, rate = 0.0, 0.0
     else:
-        s, rate = common.minimum_jerk(setup.sequencer.time, approach_start, setup.approach_duration)
-    twist = np.asarray(setup.sequencer.ee_twist).copy()
-    twist[:3] += rate * setup.offset
-    return setup.sequencer.ee_position + s * setup.offset, twist
+        s, rate = common.minimum_jerk(sequencer.time, approach_start, setup.approach_duration)
+    change = setup.offsets[attempt - 1] - start
+    twist = np.asarray(sequencer.ee_twist).copy()
+    twist[:3] += rate * change
+    return sequencer.ee_position + start + s * change, twist
 
 
 def trial(spec):
@@ -270,7 +287,7 @@ def trial(spec):
                    and log["door"].max() >= np.radians(dc["success_door_angle_deg"])
                    and result_metrics["min_obstacle_clearance_m"] > 0.0)
     result_metrics.update({"grasped": grasped, "latch_released": released, "finished": finished,
-                           "final_phase": str(sequencer.phase)})
+                           "final_phase": str(sequencer.phase), "grasp_attempts": sequencer.grasp_attempt})
     return {"name": spec["name"], "trial": spec["trial"], "success": success, "metrics": result_metrics,
             "log": log}
 
@@ -417,12 +434,13 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
         for r in mine:
             common.save_log(out / "logs" / "door", f"{name}_trial{r['trial']}", r["log"])
         block = {"success_rate": float(np.mean([r["success"] for r in mine])), "law": law,
-                 "successes": int(sum(r["success"] for r in mine)), "trials": len(mine)}
+                 "successes": int(sum(r["success"] for r in mine)), "trials": len(mine),
+                 "regrasped": int(sum(r["metrics"]["grasp_attempts"] > 1 for r in mine))}
         for key in METRICS + PUSH_METRICS:
             block[key] = common.mean_std([r["metrics"][key] for r in mine])
         block["base_travel_m"] = np.mean([r["metrics"]["base_travel_m"] for r in mine], axis=0).tolist()
-        block["failures"] = [{k: r["metrics"][k] for k in ("grasped", "latch_released", "finished", "final_phase")}
-                             for r in mine if not r["success"]]
+        failure_keys = ("grasped", "latch_released", "finished", "final_phase", "grasp_attempts")
+        block["failures"] = [{k: r["metrics"][k] for k in failure_keys} for r in mine if not r["success"]]
         summary[name] = block
     variable = summary["scenario1"]["peak_ee_force_n"][0]
     summary["fixed_to_variable_peak_force_ratio"] = summary["scenario1_fixed"]["peak_ee_force_n"][0] / variable
@@ -574,10 +592,15 @@ def plot_paths(ax, log, size, cfg, label=None):
     ax.grid(alpha=0.3)
 
 
+def successes(block):
+    """'4/4', or '4/4 (1 regrasped)' when trials needed a second closing of the gripper."""
+    text = f"{block['successes']}/{block['trials']}"
+    return text + (f" ({block['regrasped']} regrasped)" if block.get("regrasped") else "")
+
+
 def table(summary):
     lines = ["| metric | " + " | ".join(n for n, _, _ in SCENARIOS) + " |", "|---|" + "---|" * len(SCENARIOS)]
-    lines.append("| successes | " + " | ".join(f"{summary[n]['successes']}/{summary[n]['trials']}"
-                                               for n, _, _ in SCENARIOS) + " |")
+    lines.append("| successes | " + " | ".join(successes(summary[n]) for n, _, _ in SCENARIOS) + " |")
     for key, digits in (("peak_mb_error_mm", 2), ("rms_mb_error_mm", 2), ("peak_ee_force_n", 1),
                         ("peak_ee_torque_nm", 2), ("min_obstacle_clearance_m", 3), ("door_angle_rad", 3),
                         ("min_arm_sigma_de", 3),

@@ -8,7 +8,10 @@
 // height wrong), the map of the box (its ranging error), and the handle as it sees it before grasping:
 // during B the EE reference is carried by a minimum-jerk blend to the observed bar (perception_offset
 // = observed bar - planned grasp point), and the press and swing arcs keep the plan's geometry carried
-// with it, so their radius error stays and the admittance absorbs it. The wrench estimate is tared in
+// with it, so their radius error stays and the admittance absorbs it. After a missed grasp (the
+// sequencer's re-approach) the robot looks at the handle again from the pre-grasp pose: the reference
+// moves from the last sight to the next (later_perception_offsets) by minimum jerk over the rest there.
+// The wrench estimate is tared in
 // joint space over the last tare_duration at rest at the pre-grasp pose, before anything touches the tool:
 // the mean residual tau_model - tau_sensor becomes the estimator's torque offset (Simulation::
 // set_torque_offset), which removes the sensors' offsets at every later pose. A wrench subtracted at
@@ -22,6 +25,7 @@
 // is the same logic through the bindings; tests/python/test_door_trial.py runs both on one layout.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -51,7 +55,10 @@ constexpr int kDoorTrialObstacles = 16;
 struct DoorTrialConfig {
   DoorParameters<double> planned_door;                          // the door as estimated
   Eigen::Vector3d perception_offset = Eigen::Vector3d::Zero();  // observed bar - planned grasp point [m]
-  std::vector<GroundBox<double>> mapped_obstacles;              // the robot's map of the boxes
+  // The handle as seen again before grasp attempts 2, 3, ... (same convention); past the list's end the
+  // last sight stands.
+  std::vector<Eigen::Vector3d> later_perception_offsets;
+  std::vector<GroundBox<double>> mapped_obstacles;  // the robot's map of the boxes
   DoorSequencerParameters<double> sequencer;
   DoorTrialLaw law = DoorTrialLaw::Variable;
   double ee_tracking_gain = 40.0;      // K_e of eq. 9 (Sec. 4.2)
@@ -95,6 +102,10 @@ struct DoorTrialConfig {
     if (!own_sequencer.valid()) return own_sequencer;
     if (!perception_offset.allFinite())
       return Validation::failure("perception_offset", 0.0, "must be finite");
+    for (std::size_t i = 0; i < later_perception_offsets.size(); ++i)
+      if (!later_perception_offsets[i].allFinite())
+        return Validation::failure("later_perception_offsets", double(i),
+                                   "entry (index given) must be finite");
     if (mapped_obstacles.size() > std::size_t(kDoorTrialObstacles))
       return Validation::failure("mapped_obstacles", double(mapped_obstacles.size()), "at most 16 boxes");
     for (std::size_t i = 0; i < mapped_obstacles.size(); ++i)
@@ -218,18 +229,34 @@ class DoorTrialReference {
   const Sequencer& sequencer() const noexcept { return sequencer_; }
 
  private:
+  // The sight of the handle before grasp attempt a (1, 2, ...).
+  const Eigen::Vector3d& perception_offset(int attempt) const {
+    const std::vector<Eigen::Vector3d>& later = config_.later_perception_offsets;
+    if (attempt <= 1 || later.empty()) return config_.perception_offset;
+    return later[std::min<std::size_t>(std::size_t(attempt - 2), later.size() - 1)];
+  }
+
   // The perception blend s(t) over all of B (move and insertion): 0 -> 1 by minimum jerk from B's
-  // first cycle, then held, so C-E are the plan moved by the whole offset.
+  // first cycle, then held, so C-E are the plan moved by the whole offset. After a miss, the blend from
+  // the last sight to the new one over the re-approach's rest at the pre-grasp pose.
   TrialReference reference() const {
     vamm::detail::MinimumJerk<double> blend;
-    if (approach_started_)
+    Eigen::Vector3d from = Eigen::Vector3d::Zero();
+    const int attempt = sequencer_.grasp_attempt();
+    if (attempt > 1) {
+      blend = vamm::detail::minimum_jerk(sequencer_.time() - sequencer_.reobserve_start(),
+                                         config_.sequencer.reobserve_duration);
+      from = perception_offset(attempt - 1);
+    } else if (approach_started_) {
       blend = vamm::detail::minimum_jerk(sequencer_.time() - approach_start_,
                                          sequencer_.nominal_duration(DoorPhase::Approach));
+    }
+    const Eigen::Vector3d change = perception_offset(attempt) - from;
     TrialReference target;
-    target.ee = Pose<double>{sequencer_.ee_pose().position + blend.progress * config_.perception_offset,
+    target.ee = Pose<double>{sequencer_.ee_pose().position + from + blend.progress * change,
                              sequencer_.ee_pose().orientation};
     target.ee_twist = sequencer_.ee_twist();
-    target.ee_twist.head<3>() += blend.rate * config_.perception_offset;
+    target.ee_twist.head<3>() += blend.rate * change;
     target.base = sequencer_.base_pose();
     target.base_rate = sequencer_.base_rate();
     return target;
@@ -266,8 +293,8 @@ class DoorTrialReference {
 // The log of run_trial (a row per cycle, after its physics step) and the door's own outcome.
 struct DoorTrialResult {
   TrialLog log;
-  std::vector<DoorPhase> phase;               // the sequencer's phase at each row
-  std::vector<Eigen::Vector2d> planned_path;  // the base path's waypoints
+  std::vector<DoorPhase> phase;                 // the sequencer's phase at each row
+  std::vector<Eigen::Vector2d> planned_path;    // the base path's waypoints
   ArmVector torque_offset = ArmVector::Zero();  // the joint-space tare the trial set
   bool grasped = false;
   bool latch_released = false;
