@@ -39,6 +39,7 @@ py::dict result_to_dict(const DoorTrialResult& result) {
   d["planned_path"] = trial_log::stack(result.planned_path);
   d["torque_offset"] = result.torque_offset;
   d["grasped_seen"] = result.grasped;
+  d["grasp_attempts"] = result.grasp_attempts;
   d["latch_released"] = result.latch_released;
   d["final_phase"] = result.final_phase;
   d["max_door_angle"] = result.max_door_angle();
@@ -109,8 +110,8 @@ void bind_door_trial(py::module_& m) {
       py::arg("simulation"), py::arg("config"),
       "One door trial (Sec. 4.3, phases A-E) all in C++: resets the simulation to config.start, runs\n"
       "until the sequencer ends it or duration_limit passes. Returns run_trial's log as numpy arrays\n"
-      "plus phase (index in '-ABCDE'), planned_path, torque_offset, grasped_seen, latch_released,\n"
-      "final_phase, max_door_angle, min_clearance and success (Table 5's criteria).");
+      "plus phase (index in '-ABCDE'), planned_path, torque_offset, grasped_seen, grasp_attempts,\n"
+      "latch_released, final_phase, max_door_angle, min_clearance and success (Table 5's criteria).");
 #else
   (void)m;
 #endif

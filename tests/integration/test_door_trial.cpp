@@ -157,6 +157,7 @@ TEST_CASE("a door trial whose first sight of the handle is 2 cm off misses, look
                         result.phase.begin();
   const auto engaged = std::find(log.grasped.begin(), log.grasped.end(), 1) - log.grasped.begin();
   CHECK(engaged > second_b);
+  CHECK(result.grasp_attempts == 2);
   CHECK(result.max_door_angle() >= 30.0 * kDegree);
   CHECK(result.success());
 

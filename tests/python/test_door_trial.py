@@ -131,6 +131,7 @@ def test_the_cpp_trial_meets_the_success_criteria(trials):
     assert cpp["door_angle"].max() >= np.radians(cfg["door"]["success_door_angle_deg"])
     assert cpp["clearance"].min() > 0.0  # the base never touched the box
     assert cpp["grasped_seen"] and cpp["latch_released"] and cpp["success"]
+    assert cpp["grasp_attempts"] == 1  # the first closing engaged
     # Once engaged, the grasp holds to the end: the door was pushed open by the lever held in the gripper.
     grasped = cpp["grasped"] == 1.0
     assert np.all(np.diff(grasped.astype(int)) >= 0)
@@ -184,7 +185,7 @@ def test_a_missed_grasp_is_retried_from_a_new_sight_of_the_handle(retried_trials
     assert distance[first_c[0]:second_b + 1].min() > 0.01
     assert distance[-1] < 0.01
     # The C++ trial, given the same sights, retries the same way and agrees with the Python one.
-    assert cpp["success"] and phase_order(cpp["phase"]) == [1, 2, 3, 2, 3, 4, 5]
+    assert cpp["success"] and phase_order(cpp["phase"]) == [1, 2, 3, 2, 3, 4, 5] and cpp["grasp_attempts"] == 2
     cpp_metrics = door.metrics(as_door_log(cpp), cfg)
     py_metrics = python["metrics"]
     assert abs(cpp_metrics["door_angle_rad"] - py_metrics["door_angle_rad"]) < DOOR_ANGLE_TOLERANCE_RAD

@@ -298,6 +298,7 @@ struct DoorTrialResult {
   ArmVector torque_offset = ArmVector::Zero();  // the joint-space tare the trial set
   bool grasped = false;
   bool latch_released = false;
+  int grasp_attempts = 0;  // closings of the gripper begun (1 without a miss)
   DoorPhase final_phase = DoorPhase::Idle;
   double success_door_angle = 0.0;
 
@@ -379,6 +380,7 @@ DoorTrialResult run_door_trial_with(Simulation& sim, const DoorTrialConfig& conf
   result.torque_offset = reference.torque_offset();
   result.grasped = reference.grasp_seen();
   result.latch_released = reference.latch_release_seen();
+  result.grasp_attempts = reference.sequencer().grasp_attempt();
   result.final_phase = reference.phase();
   return result;
 }
