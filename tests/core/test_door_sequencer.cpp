@@ -29,6 +29,7 @@ struct Sample {
   Twist ee_twist;
   Vec3 base;
   Vec3 base_rate;
+  bool retrying;
 };
 
 // The Gen3 tool pose at q0 on the simulated base (arm 0.20 m ahead of the base centre, deck 0.30 m).
@@ -50,14 +51,14 @@ std::vector<Sample> run(Sequencer& sequencer, const Events& events, double until
   std::vector<Sample> log;
   log.reserve(static_cast<std::size_t>(until / kDt) + 2);
   log.push_back({sequencer.time(), sequencer.phase(), sequencer.ee_pose(), sequencer.ee_twist(),
-                 sequencer.base_pose(), sequencer.base_rate()});
+                 sequencer.base_pose(), sequencer.base_rate(), sequencer.retrying()});
   Eigen::internal::set_is_malloc_allowed(false);
   while (sequencer.time() < until && !sequencer.finished()) {
     const vamm::Status status = sequencer.update(events(sequencer), kDt);
     Eigen::internal::set_is_malloc_allowed(true);
     REQUIRE(status == vamm::Status::Ok);
     log.push_back({sequencer.time(), sequencer.phase(), sequencer.ee_pose(), sequencer.ee_twist(),
-                   sequencer.base_pose(), sequencer.base_rate()});
+                   sequencer.base_pose(), sequencer.base_rate(), sequencer.retrying()});
     Eigen::internal::set_is_malloc_allowed(false);
   }
   Eigen::internal::set_is_malloc_allowed(true);
@@ -253,17 +254,7 @@ TEST_CASE("door sequencer: a missed grasp backs out to the pre-grasp pose, rests
   Sequencer sequencer{vamm::Door<double>()};
   sequencer.add_obstacle(obstacle(-0.35));
   REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
-  std::vector<Sample> log;
-  std::vector<bool> retrying;
-  log.push_back({sequencer.time(), sequencer.phase(), sequencer.ee_pose(), sequencer.ee_twist(),
-                 sequencer.base_pose(), sequencer.base_rate()});
-  retrying.push_back(sequencer.retrying());
-  while (sequencer.time() < 120.0 && !sequencer.finished()) {
-    REQUIRE(sequencer.update(second_closing(sequencer), kDt) == vamm::Status::Ok);
-    log.push_back({sequencer.time(), sequencer.phase(), sequencer.ee_pose(), sequencer.ee_twist(),
-                   sequencer.base_pose(), sequencer.base_rate()});
-    retrying.push_back(sequencer.retrying());
-  }
+  const std::vector<Sample> log = run(sequencer, second_closing, 120.0);
   REQUIRE(sequencer.phase() == Phase::Done);
   CHECK(sequencer.grasp_attempt() == 2);
   std::vector<Phase> order;
@@ -292,7 +283,7 @@ TEST_CASE("door sequencer: a missed grasp backs out to the pre-grasp pose, rests
     change.tail<3>() = vamm::quat_log(vamm::error_quaternion(b.ee.orientation, a.ee.orientation)) / kDt;
     worst_mismatch = std::max(worst_mismatch, (change - 0.5 * (a.ee_twist + b.ee_twist)).norm());
     if (b.t > miss + 2 * kDt && b.phase == Phase::Approach) {
-      flagged = flagged && retrying[k];
+      flagged = flagged && b.retrying;
       // The base waits at its goal; the tool moves along the push direction only.
       worst_base =
           std::max(worst_base, (b.base.head<2>() - sequencer.base_goal()).norm() + b.base_rate.norm());
@@ -306,7 +297,7 @@ TEST_CASE("door sequencer: a missed grasp backs out to the pre-grasp pose, rests
       second_c = b.t;
       CHECK((b.ee.position - grasp).norm() < 1e-9);
       CHECK(b.ee_twist.norm() == 0.0);
-      CHECK_FALSE(retrying[k]);
+      CHECK_FALSE(b.retrying);
     }
   }
   CHECK(worst_jump < 2e-3);  // at rest at both ends of the re-approach: no jump in the reference rate
