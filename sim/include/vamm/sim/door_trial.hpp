@@ -11,12 +11,11 @@
 // with it, so their radius error stays and the admittance absorbs it. After a missed grasp (the
 // sequencer's re-approach) the robot looks at the handle again from the pre-grasp pose: the reference
 // moves from the last sight to the next (later_perception_offsets) by minimum jerk over the rest there.
-// The wrench estimate is tared in
-// joint space over the last tare_duration at rest at the pre-grasp pose, before anything touches the tool:
-// the mean residual tau_model - tau_sensor becomes the estimator's torque offset (Simulation::
-// set_torque_offset), which removes the sensors' offsets at every later pose. A wrench subtracted at
-// that pose would not: the pseudo-inverse maps the same joint offsets to a different wrench elsewhere,
-// and the orientation admittance turns the tool by the difference.
+// The wrench estimate is tared in joint space over the last tare_duration at rest at the pre-grasp pose,
+// before anything touches the tool: the mean residual tau_model - tau_sensor becomes the estimator's
+// torque offset (Simulation::set_torque_offset), which removes the sensors' offsets at every later pose.
+// A wrench subtracted at that pose would not: the pseudo-inverse maps the same joint offsets to a
+// different wrench elsewhere, and the orientation admittance turns the tool by the difference.
 //
 // DoorTrialReference is the reference function of the runner (run_trial's reference(t, sim)); it reads
 // the events (grasp engaged, latch released) from the scene. run_door_trial runs the runner's own cycle
