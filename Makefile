@@ -6,7 +6,7 @@ SHELL := /bin/bash
 PYTHON ?= python3
 JOBS ?= $(shell nproc)
 BUILD ?= build/release
-ASAN_BUILD ?= build/asan
+ASAN_BUILD ?= build/asan-clang
 PREFIX ?= $(CURDIR)/build/install
 # The Python side is tested as users get it: the wheel, pip-installed into this virtual environment.
 VENV ?= build/venv
@@ -49,9 +49,12 @@ test-python: wheel
 # inside urdfdom 3.0 (on malformed descriptions) and libOSMesa (tests/fuzz/lsan.supp), not in vamm.
 # -O1 -g1 (line tables, enough for the sanitizers' stack traces) instead of RelWithDebInfo's -O2 -g: full
 # debug information of the Eigen-heavy tests is most of their compile time under the sanitizers (the tree
-# builds in 15 min instead of 32 on 2 cores).
+# builds in 15 min instead of 32 on 2 cores with GCC). Built with clang, which the fuzz targets need
+# anyway: the same tree then builds in 8.6 min (GCC 14); the suite itself runs in 45 s either way. The
+# release tree stays on the default compiler, so both compilers build the library every run.
 test-asan: deps
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
+	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
 	  -DVAMM_SANITIZE=ON -DVAMM_WERROR=$(WERROR) \
 	  -DVAMM_BUILD_PYTHON=OFF -DVAMM_BUILD_BENCHMARKS=OFF -DVAMM_BUILD_EXAMPLES=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
