@@ -177,7 +177,6 @@ class DoorSequencer {
     grasp_seen_ = false;
     latch_seen_ = false;
     grasp_attempt_ = 1;
-    retrying_ = false;
     reobserve_start_ = Scalar(0);
     enter(avoid_end_ > Scalar(0) ? DoorPhase::Avoid : DoorPhase::Approach, Scalar(0));
     compute_references();
@@ -203,7 +202,8 @@ class DoorSequencer {
   bool finished() const noexcept { return phase_ == DoorPhase::Done || phase_ == DoorPhase::Aborted; }
   // The grasp attempt under way (1 until the first miss), and whether B is a re-approach after a miss.
   int grasp_attempt() const noexcept { return grasp_attempt_; }
-  bool retrying() const noexcept { return retrying_; }
+  // (The first B never comes back, so after a miss every B is a re-approach.)
+  bool retrying() const noexcept { return phase_ == DoorPhase::Approach && grasp_attempt_ > 1; }
   // When the latest re-approach's rest at the pre-grasp pose began (0 before any miss): the caller
   // blends its new sight of the handle into the reference over [reobserve_start, + reobserve_duration].
   Scalar reobserve_start() const noexcept { return reobserve_start_; }
@@ -258,10 +258,7 @@ class DoorSequencer {
   // the event (so that their motion starts from rest at the pose the previous phase holds).
   void advance_phase() noexcept {
     if (phase_ == DoorPhase::Avoid && time_ >= avoid_end_) enter(DoorPhase::Approach, avoid_end_);
-    if (phase_ == DoorPhase::Approach && time_ >= approach_end()) {
-      enter(DoorPhase::Grasp, approach_end());
-      retrying_ = false;
-    }
+    if (phase_ == DoorPhase::Approach && time_ >= approach_end()) enter(DoorPhase::Grasp, approach_end());
     if (phase_ == DoorPhase::Grasp) {
       if (grasp_seen_ && phase_time() >= parameters_.grasp_duration) {
         enter(DoorPhase::Press, time_);
@@ -272,7 +269,6 @@ class DoorSequencer {
           return;
         }
         ++grasp_attempt_;
-        retrying_ = true;
         enter(DoorPhase::Approach, time_);
         reobserve_start_ = time_ + parameters_.trajectory.insert_duration;
         return;
@@ -296,7 +292,7 @@ class DoorSequencer {
         travel_references();
         break;
       case DoorPhase::Approach:
-        retrying_ ? reapproach_references() : travel_references();
+        retrying() ? reapproach_references() : travel_references();
         break;
       case DoorPhase::Grasp:
         ee_pose_ = trajectory_.grasp_pose();
@@ -351,7 +347,7 @@ class DoorSequencer {
   // The end of B: planned for the first approach; for a re-approach after a miss, the back-out, the rest
   // and the new insertion.
   Scalar approach_end() const noexcept {
-    if (!retrying_) return approach_end_;
+    if (!retrying()) return approach_end_;
     return reobserve_start_ + parameters_.reobserve_duration + parameters_.trajectory.insert_duration;
   }
 
@@ -416,7 +412,6 @@ class DoorSequencer {
   bool grasp_seen_ = false;
   bool latch_seen_ = false;
   int grasp_attempt_ = 1;
-  bool retrying_ = false;
   Scalar reobserve_start_ = Scalar(0);
 
   Pose<Scalar> ee_pose_;
