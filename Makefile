@@ -6,6 +6,7 @@ SHELL := /bin/bash
 PYTHON ?= python3
 JOBS ?= $(shell nproc)
 BUILD ?= build/release
+TEST_BUILD ?= build/test-clang
 ASAN_BUILD ?= build/asan-clang
 PREFIX ?= $(CURDIR)/build/install
 # The Python side is tested as users get it: the wheel, pip-installed into this virtual environment.
@@ -19,7 +20,7 @@ APT_PACKAGES := build-essential cmake ninja-build libeigen3-dev catch2 liburdfdo
                 clang libclang-rt-14-dev
 SUDO := $(if $(filter 0,$(shell id -u)),,sudo)
 
-.PHONY: all deps build wheel test test-cpp test-asan test-firmware test-aarch64 test-python test-consumer test-wheel test-fuzz demo format clean
+.PHONY: all deps build test-build wheel test test-cpp test-asan test-firmware test-aarch64 test-python test-consumer test-wheel test-fuzz demo format clean
 
 all: build
 
@@ -39,8 +40,20 @@ build: deps
 	  -DCMAKE_INSTALL_PREFIX=$(PREFIX) -DVAMM_BUILD_PYTHON=OFF
 	cmake --build $(BUILD) -j $(JOBS)
 
-test-cpp: build
-	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+# make test's host tree: the same targets, built with clang. GCC's template instantiation of the
+# Eigen-heavy tests takes about three times clang's (test_redundancy.cpp: 146 s against 48 s at -O3), and
+# the whole tree builds in 4.4 min instead of 8.1 on 2 cores; the suite itself runs in 7 s. GCC still
+# builds the library every run: the Catch2 core suite cross-built for aarch64 (test-aarch64), the Python
+# module (wheel), the consumer project and the firmware cycle. `make build`, and with it `make bench`,
+# keeps the default compiler, so the README's benchmark table is GCC's.
+test-build: deps
+	cmake -S . -B $(TEST_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DVAMM_WERROR=$(WERROR) \
+	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+	  -DCMAKE_INSTALL_PREFIX=$(PREFIX) -DVAMM_BUILD_PYTHON=OFF
+	cmake --build $(TEST_BUILD) -j $(JOBS)
+
+test-cpp: test-build
+	ctest --test-dir $(TEST_BUILD) --output-on-failure -j $(JOBS)
 
 test-python: wheel
 	$(VENV_PYTHON) -m pytest -q tests/python
@@ -50,8 +63,7 @@ test-python: wheel
 # -O1 -g1 (line tables, enough for the sanitizers' stack traces) instead of RelWithDebInfo's -O2 -g: full
 # debug information of the Eigen-heavy tests is most of their compile time under the sanitizers (the tree
 # builds in 15 min instead of 32 on 2 cores with GCC). Built with clang, which the fuzz targets need
-# anyway: the same tree then builds in 8.6 min (GCC 14); the suite itself runs in 45 s either way. The
-# release tree stays on the default compiler, so both compilers build the library every run.
+# anyway: the same tree then builds in 8.6 min (GCC 14); the suite itself runs in 45 s either way.
 test-asan: deps
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
 	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
@@ -62,8 +74,8 @@ test-asan: deps
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
 
 # An out-of-tree project built against the installed package, the way firmware includes the core.
-test-consumer: build
-	cmake --install $(BUILD) > /dev/null
+test-consumer: test-build
+	cmake --install $(TEST_BUILD) > /dev/null
 	cmake -S tests/consumer -B build/consumer -G Ninja -DCMAKE_PREFIX_PATH=$(PREFIX) -DCMAKE_BUILD_TYPE=Release
 	cmake --build build/consumer
 	ctest --test-dir build/consumer --output-on-failure
