@@ -78,7 +78,9 @@ void bind_config(py::module_& sim) {
                      "the base's stop shifted this far toward the hinge side (m)")
       .def_readwrite("grasp_in_phase_c", &C::grasp_in_phase_c,
                      "close the gripper in C at rest (True) or on capture tolerance (False, auto grasp)")
-      .def_readwrite("tare_duration", &C::tare_duration, "s at rest before the insertion")
+      .def_readwrite("tare_duration", &C::tare_duration, "s at rest before the insertion (and at the start)")
+      .def_readwrite("tare_at_start", &C::tare_at_start,
+                     "also tare over the trial's first tare_duration, at the start pose")
       .def_readwrite("duration_limit", &C::duration_limit, "s")
       .def_readwrite("success_door_angle", &C::success_door_angle, "rad")
       .def_readwrite("start", &C::start, "q at the start [x, y, theta, q1..q7]")

@@ -168,3 +168,36 @@ TEST_CASE("a door trial whose first sight of the handle is 2 cm off misses, look
   CHECK(std::count(single.log.grasped.begin(), single.log.grasped.end(), 1) == 0);
   CHECK_FALSE(single.success());
 }
+
+TEST_CASE("tared at the start, the estimate reads the free tool's zero wrench through phase A") {
+  // The first 8 s of the trial: phase A, the base driving around the box and nothing touching the tool,
+  // so the true wrench (the scene's) is zero and the estimate's torque is all error. Untared, the
+  // sensors' offsets read as a torque that the orientation admittance follows; the start tare (the mean
+  // residual of the first tare_duration) removes them at every pose, leaving the noise and the errors
+  // that vary with the pose (the sensitivity and the robot model's).
+  const auto torque_error_in_a = [](bool tare_at_start) {
+    Simulation sim = door_scene(3);
+    DoorTrialConfig config = DoorTrialConfig::paper();
+    config.tare_at_start = tare_at_start;
+    config.duration_limit = 8.0;
+    const vamm::sim::DoorTrialResult result = vamm::sim::run_door_trial(sim, config);
+    const vamm::sim::TrialLog& log = result.log;
+    double squares = 0.0, largest_true = 0.0;
+    int rows = 0;
+    for (std::size_t k = 0; k < log.size(); ++k) {
+      if (log.time[k] < 2.0 * config.tare_duration || result.phase[k] != DoorPhase::Avoid) continue;
+      largest_true = std::max(largest_true, log.true_wrench[k].norm());
+      squares += (log.estimated_wrench[k] - log.true_wrench[k]).tail<3>().squaredNorm();
+      ++rows;
+    }
+    REQUIRE(rows > 5000);  // A lasts about 13 s
+    CHECK(largest_true == 0.0);
+    return std::sqrt(squares / rows);
+  };
+  const double untared = torque_error_in_a(false);
+  const double tared = torque_error_in_a(true);
+  CAPTURE(untared, tared);
+  // Measured: 0.19 N m RMS untared, 0.06 tared (Table 3's tared estimate: up to 0.063 N m RMS).
+  CHECK(tared < 0.5 * untared);
+  CHECK(tared < 0.1);
+}

@@ -62,6 +62,7 @@ def cpp_config(cfg, index, seed, law):
     config.wheel_rim_speed_limit = cfg["common"]["wheel_rim_speed_limit_m_s"]
     config.base_hinge_offset = dc["base_hinge_offset_m"]
     config.grasp_in_phase_c = True  # door.trial() closes the gripper in C, at rest
+    config.tare_at_start = dc["tare_at_start"]
     config.duration_limit = dc["duration_limit_s"]
     config.success_door_angle = np.radians(dc["success_door_angle_deg"])
     scene = vsim.SceneSpec.door_opening()
@@ -202,3 +203,25 @@ def test_with_a_single_grasp_attempt_the_miss_aborts_the_trial():
     assert not python["success"] and not python["metrics"]["grasped"]
     assert python["metrics"]["final_phase"] == "aborted"
     assert phase_order(python["log"]["phase"]) == [1, 2, 3, 0]
+
+
+def test_the_start_tare_zeroes_the_free_tool_estimate_through_phase_a():
+    """Phase A, nothing touching the tool: the scene's true wrench is zero, so the estimate's torque is
+    all error. Untared the sensors' offsets read as a torque; tared over the first 0.15 s they are gone
+    at every later pose (measured 0.19 and 0.06 N m RMS; Table 3's tared estimate has up to 0.063)."""
+    def torque_error_in_a(tare_at_start):
+        config = vsim.DoorTrialConfig.paper()
+        config.tare_at_start = tare_at_start
+        config.duration_limit = 8.0  # all of it in A
+        scene = vsim.door_trial_scene([0.7, -0.35], 0.3)  # the box where the paper configuration maps it
+        result = vsim.run_door_trial(vsim.load(scene, seed=3), config)
+        rows = (np.asarray(result["time"]) >= 2 * config.tare_duration) & (
+            np.asarray(result["phase"]) == int(vamm.DoorPhase.AVOID))
+        assert rows.sum() > 5000
+        true, estimated = result["true_wrench"][rows], result["estimated_wrench"][rows]
+        assert np.abs(true).max() == 0.0
+        return np.sqrt(np.mean(np.sum((estimated - true)[:, 3:] ** 2, axis=1)))
+
+    untared, tared = torque_error_in_a(False), torque_error_in_a(True)
+    assert tared < 0.5 * untared
+    assert tared < 0.1

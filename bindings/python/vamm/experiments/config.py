@@ -112,6 +112,10 @@ CONFIG = {
         "base_hinge_offset_m": 0.10,
         "ee_tracking_gain": 40.0,  # paper Sec. 4.2
         "base_tracking_gain": 20.0,
+        # The estimate is tared in joint space at rest at the pre-grasp pose, before the insertion. With
+        # tare_at_start it is also tared over the trial's first 0.15 s at the start pose, as a robot zeroes
+        # its torque sensing before it moves; false runs A and B's approach on the sensors' offsets.
+        "tare_at_start": True,
         "success_door_angle_deg": 30.0,
         # Oscillation of the force in D-E: peak-to-peak of the part above 2 Hz (paper: below 5 N, 0.2 N m).
         "oscillation_cutoff_hz": 2.0,

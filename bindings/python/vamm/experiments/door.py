@@ -205,7 +205,7 @@ def trial(spec):
     true_door, true_box, mapped_box, size = setup.true_door, setup.true_box, setup.mapped_box, setup.size
     approach_duration = setup.approach_duration
     insert_duration = setup.trajectory.insert_duration
-    tare_samples, torque_offset = [], np.zeros(7)
+    start_samples, tare_samples, torque_offset = [], [], np.zeros(7)
     path_waypoints = np.asarray(sequencer.base_path.waypoints)
 
     dt = sim.control_period
@@ -242,13 +242,20 @@ def trial(spec):
         # tau_model - tau_sensor over the last 0.15 s at rest at the pre-grasp pose, nothing touching the
         # tool, becomes the estimator's joint torque offset (from the next measurement on). Taring in
         # joint space removes the offsets at every later pose; a wrench tared at this pose would not.
+        # With door.tare_at_start the robot zeroes its torque sensing the same way over its first 0.15 s,
+        # at the start pose, as a robot does before it moves: A and B's approach then run without the
+        # offsets, which the orientation admittance would follow on the way to the handle (and the arm's
+        # self-motion with it). The tare at the pre-grasp pose replaces it.
+        residual = np.asarray(m.tau_model) - np.asarray(m.tau_sensor)
+        if dc["tare_at_start"] and len(start_samples) < 150:
+            start_samples.append(residual)
+            if len(start_samples) == 150:
+                torque_offset = set_tare(sim, start_samples, spec)
         tare_from = None if approach_start is None else approach_start + approach_duration - insert_duration - 0.15
         if tare_from is not None and len(tare_samples) < 150 and sequencer.time >= tare_from:
-            tare_samples.append(np.asarray(m.tau_model) - np.asarray(m.tau_sensor))
+            tare_samples.append(residual)
             if len(tare_samples) == 150:
-                torque_offset = np.mean(tare_samples, axis=0)
-                if sim.set_torque_offset(torque_offset) != vamm.Status.OK:
-                    raise RuntimeError(f"door {spec['name']}: the tare is not finite")
+                torque_offset = set_tare(sim, tare_samples, spec)
         wrench = np.asarray(m.estimated_wrench)
         status = controller.step(m.q, wrench, ee_ref, sequencer.ee_orientation, twist,
                                  base_ref[rows], base_rate[rows], dt)
@@ -290,6 +297,16 @@ def trial(spec):
                            "final_phase": str(sequencer.phase), "grasp_attempts": sequencer.grasp_attempt})
     return {"name": spec["name"], "trial": spec["trial"], "success": success, "metrics": result_metrics,
             "log": log}
+
+
+def set_tare(sim, samples, spec):
+    """The mean residual of a tare's samples as the estimator's joint torque offset, which it returns."""
+    import vamm
+
+    offset = np.mean(samples, axis=0)
+    if sim.set_torque_offset(offset) != vamm.Status.OK:
+        raise RuntimeError(f"door {spec['name']}: the tare is not finite")
+    return offset
 
 
 def rollout(spec):

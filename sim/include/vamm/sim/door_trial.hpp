@@ -15,7 +15,12 @@
 // before anything touches the tool: the mean residual tau_model - tau_sensor becomes the estimator's
 // torque offset (Simulation::set_torque_offset), which removes the sensors' offsets at every later pose.
 // A wrench subtracted at that pose would not: the pseudo-inverse maps the same joint offsets to a
-// different wrench elsewhere, and the orientation admittance turns the tool by the difference.
+// different wrench elsewhere, and the orientation admittance turns the tool by the difference. With
+// tare_at_start the robot also zeroes its torque sensing over the trial's first tare_duration, at its
+// start pose, as a robot does before it moves: A and B's approach then run without the sensors' offsets,
+// which the orientation admittance would follow on the way to the handle (tenths of a newton-metre at the
+// tool as the arm reaches for it), and the arm's self-motion would carry it elsewhere. The pre-grasp tare
+// replaces it.
 //
 // DoorTrialReference is the reference function of the runner (run_trial's reference(t, sim)); it reads
 // the events (grasp engaged, latch released) from the scene. run_door_trial runs the runner's own cycle
@@ -69,7 +74,8 @@ struct DoorTrialConfig {
   // true: the gripper closes in C, at rest at the end of the insertion (Fig. 13a); false: the grasp
   // engages as soon as the tool comes within its capture tolerance (the harness's auto grasp).
   bool grasp_in_phase_c = false;
-  double tare_duration = 0.15;                     // s at rest at the pre-grasp pose
+  double tare_duration = 0.15;                     // s at rest at the pre-grasp pose (and at the start)
+  bool tare_at_start = true;                       // also tare over the trial's first tare_duration
   double duration_limit = 45.0;                    // s; not finished by then counts as failed
   double success_door_angle = 0.5235987755982988;  // 30 deg
   Coordinates start = Simulation::paper_q0();
@@ -261,17 +267,34 @@ class DoorTrialReference {
     return target;
   }
 
-  // B's insertion starts approach_move = nominal(B) - insert_duration after B's start; the tare
-  // averages the residual over the tare_samples cycles before it, the tool at rest in free space, and
-  // hands it to the estimator, from the next measurement on.
+  // Each tare averages the residual over tare_samples cycles, the tool in free space, and hands it to
+  // the estimator, from the next measurement on: at the start (tare_at_start), from the first cycle;
+  // before B's insertion, which starts approach_move = nominal(B) - insert_duration after B's start,
+  // over the cycles before it, the tool at rest at the pre-grasp pose.
   void sample_tare(Simulation& sim) {
-    if (!approach_started_ || collected_ >= tare_samples_) return;
+    const ArmVector residual = sim.measurement().tau_model - sim.measurement().tau_sensor;
+    if (config_.tare_at_start && start_tare_.add(residual, tare_samples_)) set_offset(sim, start_tare_);
+    if (!approach_started_) return;
     const double insertion = approach_start_ + sequencer_.nominal_duration(DoorPhase::Approach) -
                              config_.sequencer.trajectory.insert_duration;
     if (sequencer_.time() < insertion - config_.tare_duration) return;
-    sum_ += sim.measurement().tau_model - sim.measurement().tau_sensor;
-    if (++collected_ < tare_samples_) return;
-    offset_ = sum_ / double(tare_samples_);
+    if (pre_grasp_tare_.add(residual, tare_samples_)) set_offset(sim, pre_grasp_tare_);
+  }
+
+  // The mean of a tare's residuals, one per cycle.
+  struct Tare {
+    int collected = 0;
+    ArmVector sum = ArmVector::Zero();
+    // Adds a residual while the tare is short of samples; true when this one completes it.
+    bool add(const ArmVector& residual, int samples) {
+      if (collected >= samples) return false;
+      sum += residual;
+      return ++collected == samples;
+    }
+  };
+
+  void set_offset(Simulation& sim, const Tare& tare) {
+    offset_ = tare.sum / double(tare.collected);
     if (!ok(sim.set_torque_offset(offset_))) status_ = Status::NonFiniteInput;
   }
 
@@ -279,8 +302,8 @@ class DoorTrialReference {
   Sequencer sequencer_;
   double dt_;
   int tare_samples_;
-  int collected_ = 0;
-  ArmVector sum_ = ArmVector::Zero();
+  Tare start_tare_;
+  Tare pre_grasp_tare_;
   ArmVector offset_ = ArmVector::Zero();
   bool approach_started_ = false;
   double approach_start_ = 0.0;
