@@ -4,12 +4,13 @@
 Jacobian over phases D-E, for the first trial of each scenario of ``python -m vamm.experiments door
 --seed 1``. The estimator amplifies a joint-torque error by up to 1 / sigma_min.
 
---trials also runs each of those trials in the simulator: the dry run's optimum is not the trials'.
+--trials also runs each of those trials in the simulator: without the start tare (door.tare_at_start,
+off here, as these studies were measured) the dry run's optimum is not the trials'.
 --ablation runs the scenario 1 trial that goes unstable with the stop at 0.175 m under every sensing
 variant of door.SENSING, and --damping the two trials that go unstable (0.175 and 0.20 m) with the
 variable law's force-dependent damping (eq. 15-16) changed one weight at a time, and with fixed gains.
---floor runs every variable-law trial of seeds 1-5 at the default stop and at those two with the
-paper's rotational b_min and with higher ones (720 trials; --jobs workers).
+--floor runs every variable-law trial of seeds 1-5 at the former default stop (0.10 m) and at those two
+with the paper's rotational b_min and with higher ones (720 trials; --jobs workers).
 Exits non-zero unless every dry run completes the plan and tracks it."""
 
 import argparse
@@ -36,7 +37,7 @@ DAMPING_VARIANTS = [
 ]
 
 
-FLOOR_STOPS_M = (0.10, 0.175, 0.20)  # the default stop and the cliff's two
+FLOOR_STOPS_M = (0.10, 0.175, 0.20)  # the former default stop and the two with unstable trials
 FLOOR_SEEDS = (1, 2, 3, 4, 5)
 ROTATIONAL_B_MIN = (1.0, 1.5, 2.0, 2.5)  # N m s/rad: from Sec. 4.3 up to 2.5, which opened both
 
@@ -44,6 +45,9 @@ ROTATIONAL_B_MIN = (1.0, 1.5, 2.0, 2.5)  # N m s/rad: from Sec. 4.3 up to 2.5, w
 def spec(offset, scenario, trial, sensing="default", law="variable", seed=SEED):
     cfg = copy.deepcopy(config.CONFIG)
     cfg["door"]["base_hinge_offset_m"] = offset
+    # These studies were made before the robot tared its torque sensing at the start as well: they run
+    # as measured then. With the start tare the two trials of UNSTABLE open the door.
+    cfg["door"]["tare_at_start"] = False
     trial_seed = common.trial_seeds(seed, "door", 3 * TRIALS)[scenario * TRIALS + trial]
     return {"config": cfg, "name": f"scenario{scenario + 1}", "index": scenario, "law": law,
             "seed": trial_seed, "trial": trial, "sensing": sensing}

@@ -108,8 +108,12 @@ CONFIG = {
         "base_follow_fraction": 0.7,
         # The base's stopping point is shifted this far toward the hinge side of the handle: with the base
         # straight in front of the handle the forearm passes within millimetres of the latch-side jamb and
-        # meets it at 27-33 deg of swing in half of the trials.
-        "base_hinge_offset_m": 0.10,
+        # meets it at 27-33 deg of swing in half of the trials. 0.175 m is where the plan's kinematic dry
+        # run (door.rollout, examples/07_door_base_stop.py) finds the arm best conditioned at the handle
+        # (least sigma_min of its Jacobian over D-E 0.092-0.098, against 0.061-0.065 at 0.10 m), so that joint
+        # torque errors reach the wrench estimate least amplified. Before the start tare (tare_at_start)
+        # the trials there diverged from the dry run, and 2 in 60 went unstable; with it, none in 120.
+        "base_hinge_offset_m": 0.175,
         "ee_tracking_gain": 40.0,  # paper Sec. 4.2
         "base_tracking_gain": 20.0,
         # The estimate is tared in joint space at rest at the pre-grasp pose, before the insertion. With

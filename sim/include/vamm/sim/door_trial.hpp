@@ -82,7 +82,7 @@ struct DoorTrialConfig {
 
   // The door experiment's defaults (bindings/python/vamm/experiments/config.py, section door):
   // hinge radius 3 cm too long and handle 2 cm too low in the plan, a 40 deg swing asked for, the base
-  // taking 0.7 of the grasp point's swing and stopping 0.10 m toward the hinge, the gripper closing in C,
+  // taking 0.7 of the grasp point's swing and stopping 0.175 m toward the hinge, the gripper closing in C,
   // the box of scenario 1 mapped at its nominal place (0.7, -0.35), 0.3 m square, the handle seen exactly.
   static DoorTrialConfig paper() {
     DoorTrialConfig config;
@@ -91,7 +91,7 @@ struct DoorTrialConfig {
     config.planned_door.lever_height -= 0.02;
     config.sequencer.trajectory.swing_angle = 40.0 * 3.14159265358979323846 / 180.0;
     config.sequencer.base_follow_fraction = 0.7;
-    config.base_hinge_offset = 0.10;
+    config.base_hinge_offset = 0.175;
     config.grasp_in_phase_c = true;
     config.mapped_obstacles.push_back(
         GroundBox<double>{Eigen::Vector2d(0.7, -0.35), Eigen::Vector2d::Constant(0.15)});
