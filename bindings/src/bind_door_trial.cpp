@@ -60,9 +60,12 @@ void bind_config(py::module_& sim) {
                 "(perception_offset = observed bar - planned grasp point), its map of the boxes, the\n"
                 "sequencer's parameters; and the trial's control settings.")
       .def(py::init<>())
-      .def_static("paper", &C::paper,
-                  "The door experiment's defaults: plan 3 cm / -2 cm off, 40 deg swing, scenario 1's box at\n"
-                  "(0.7, -0.35) mapped exactly, the handle seen exactly.")
+      .def_static(
+          "paper", &C::paper,
+          "The door experiment's defaults: plan 3 cm / -2 cm off, 40 deg swing, the base stopping\n"
+          "0.175 m toward the hinge, both tares, scenario 1's box at (0.7, -0.35) mapped exactly, the\n"
+          "handle seen exactly. Run it in door_trial_scene((0.7, -0.35), 0.3): the plain 'door' scene\n"
+          "has its box elsewhere (x 0.95), in the base's path.")
       .def_readwrite("planned_door", &C::planned_door, "vamm.DoorParameters of the estimated door")
       .def_readwrite("perception_offset", &C::perception_offset,
                      "observed bar - planned grasp point (3,) [m]")

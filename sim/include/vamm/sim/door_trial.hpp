@@ -84,6 +84,8 @@ struct DoorTrialConfig {
   // hinge radius 3 cm too long and handle 2 cm too low in the plan, a 40 deg swing asked for, the base
   // taking 0.7 of the grasp point's swing and stopping 0.175 m toward the hinge, the gripper closing in C,
   // the box of scenario 1 mapped at its nominal place (0.7, -0.35), 0.3 m square, the handle seen exactly.
+  // Its scene is door_trial_scene({0.7, -0.35}): SceneSpec::door_opening()'s own box (x 0.95) is in the
+  // base's path.
   static DoorTrialConfig paper() {
     DoorTrialConfig config;
     const DoorParameters<double> true_door;
