@@ -190,7 +190,7 @@ TEST_CASE("tared at the start, the estimate reads the free tool's zero wrench th
       squares += (log.estimated_wrench[k] - log.true_wrench[k]).tail<3>().squaredNorm();
       ++rows;
     }
-    REQUIRE(rows > 5000);  // A lasts about 13 s
+    REQUIRE(rows > 5000);  // A lasts longer than the 8 s run here (about 11-13 s)
     CHECK(largest_true == 0.0);
     return std::sqrt(squares / rows);
   };

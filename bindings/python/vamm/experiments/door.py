@@ -205,7 +205,8 @@ def trial(spec):
     true_door, true_box, mapped_box, size = setup.true_door, setup.true_box, setup.mapped_box, setup.size
     approach_duration = setup.approach_duration
     insert_duration = setup.trajectory.insert_duration
-    start_samples, tare_samples, torque_offset = [], [], np.zeros(7)
+    tare_cycles = int(round(TARE_DURATION_S / sim.control_period))
+    start_tare, pre_grasp_tare, torque_offset = Tare(tare_cycles), Tare(tare_cycles), np.zeros(7)
     path_waypoints = np.asarray(sequencer.base_path.waypoints)
 
     dt = sim.control_period
@@ -247,15 +248,12 @@ def trial(spec):
         # offsets, which the orientation admittance would follow on the way to the handle (and the arm's
         # self-motion with it). The tare at the pre-grasp pose replaces it.
         residual = np.asarray(m.tau_model) - np.asarray(m.tau_sensor)
-        if dc["tare_at_start"] and len(start_samples) < 150:
-            start_samples.append(residual)
-            if len(start_samples) == 150:
-                torque_offset = set_tare(sim, start_samples, spec)
-        tare_from = None if approach_start is None else approach_start + approach_duration - insert_duration - 0.15
-        if tare_from is not None and len(tare_samples) < 150 and sequencer.time >= tare_from:
-            tare_samples.append(residual)
-            if len(tare_samples) == 150:
-                torque_offset = set_tare(sim, tare_samples, spec)
+        if dc["tare_at_start"] and start_tare.add(residual):
+            torque_offset = set_tare(sim, start_tare, spec)
+        tare_from = (None if approach_start is None
+                     else approach_start + approach_duration - insert_duration - TARE_DURATION_S)
+        if tare_from is not None and sequencer.time >= tare_from and pre_grasp_tare.add(residual):
+            torque_offset = set_tare(sim, pre_grasp_tare, spec)
         wrench = np.asarray(m.estimated_wrench)
         status = controller.step(m.q, wrench, ee_ref, sequencer.ee_orientation, twist,
                                  base_ref[rows], base_rate[rows], dt)
@@ -299,11 +297,28 @@ def trial(spec):
             "log": log}
 
 
-def set_tare(sim, samples, spec):
-    """The mean residual of a tare's samples as the estimator's joint torque offset, which it returns."""
+TARE_DURATION_S = 0.15  # each tare's window (DoorTrialConfig.tare_duration in the C++ trial)
+
+
+class Tare:
+    """The mean residual tau_model - tau_sensor of a tare, one sample per cycle."""
+
+    def __init__(self, cycles):
+        self.cycles, self.samples = cycles, []
+
+    def add(self, residual):
+        """Adds a residual while the tare is short of samples; True when this one completes it."""
+        if len(self.samples) >= self.cycles:
+            return False
+        self.samples.append(residual)
+        return len(self.samples) == self.cycles
+
+
+def set_tare(sim, tare, spec):
+    """A completed tare's mean residual as the estimator's joint torque offset, which it returns."""
     import vamm
 
-    offset = np.mean(samples, axis=0)
+    offset = np.mean(tare.samples, axis=0)
     if sim.set_torque_offset(offset) != vamm.Status.OK:
         raise RuntimeError(f"door {spec['name']}: the tare is not finite")
     return offset
