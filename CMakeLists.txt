@@ -79,8 +79,11 @@ if(VAMM_BUILD_SIM AND NOT CMAKE_CROSSCOMPILING)
   endif()
 endif()
 
-if(VAMM_BUILD_TESTS)
+# The examples and the benchmarks register smoke runs with ctest as well, with or without the suite.
+if(VAMM_BUILD_TESTS OR VAMM_BUILD_EXAMPLES OR VAMM_BUILD_BENCHMARKS)
   enable_testing()
+endif()
+if(VAMM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(VAMM_BUILD_PYTHON)

@@ -20,7 +20,7 @@ APT_PACKAGES := build-essential cmake ninja-build libeigen3-dev catch2 liburdfdo
                 clang libclang-rt-14-dev
 SUDO := $(if $(filter 0,$(shell id -u)),,sudo)
 
-.PHONY: all deps build test-build wheel test test-cpp test-asan test-firmware test-aarch64 test-python test-consumer test-wheel test-fuzz demo format clean
+.PHONY: all deps build test-build wheel test test-examples test-cpp test-asan test-firmware test-aarch64 test-python test-consumer test-wheel test-fuzz demo format clean
 
 all: build
 
@@ -34,39 +34,50 @@ deps:
 	  $(PYTHON) -m pip install -q --disable-pip-version-check -r tests/requirements.txt
 	fi
 
-# The C++ tree (tests, examples, benchmarks, harness); the Python module is built once, by the wheel.
+# A Release tree (tests, examples, benchmarks, harness) configured and built: $(call release_tree,DIR,CMAKE ARGS).
+# The Python module is built once, by the wheel.
+release_tree = cmake -S . -B $(1) -G Ninja -DCMAKE_BUILD_TYPE=Release -DVAMM_WERROR=$(WERROR) \
+  -DCMAKE_INSTALL_PREFIX=$(PREFIX) -DVAMM_BUILD_PYTHON=OFF $(2) && cmake --build $(1) -j $(JOBS)
+CLANG := -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
+
 build: deps
-	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DVAMM_WERROR=$(WERROR) \
-	  -DCMAKE_INSTALL_PREFIX=$(PREFIX) -DVAMM_BUILD_PYTHON=OFF
-	cmake --build $(BUILD) -j $(JOBS)
+	$(call release_tree,$(BUILD),)
 
-# make test's host tree: the same targets, built with clang. GCC's template instantiation of the
-# Eigen-heavy tests takes about three times clang's (test_redundancy.cpp: 146 s against 48 s at -O3), and
-# the whole tree builds in 4.4 min instead of 8.1 on 2 cores; the suite itself runs in 7 s. GCC still
-# builds the library every run: the Catch2 core suite cross-built for aarch64 (test-aarch64), the Python
-# module (wheel), the consumer project and the firmware cycle. `make build`, and with it `make bench`,
-# keeps the default compiler, so the README's benchmark table is GCC's.
+# make test's host Release tree, built with clang: the C++ examples, the benchmarks' smoke runs and the
+# harness, and with `make test-cpp` the Catch2 suite too. GCC's template instantiation of the Eigen-heavy
+# tests takes about three times clang's (test_redundancy.cpp: 146 s against 48 s at -O3).
+# make test runs the Catch2 suite once, under the sanitizers (test-asan, clang -O1): building it here as
+# well took a third of CI's time (810 of the tree's 950 CPU seconds). Neither build reassociates floating
+# point, so the two suites compute the same numbers; optimized code is still tested every run, as GCC
+# builds it: the Catch2 core suite cross-built for aarch64 at -O3 (test-aarch64), and the Python module
+# (wheel) that pytest and the Python examples drive, with the C++ door trial; GCC also builds the
+# consumer project and the firmware cycle. `make build`, and with it `make bench`, keeps the default
+# compiler, so the README's benchmark table is GCC's.
+TREE_TESTS := OFF
 test-build: deps
-	cmake -S . -B $(TEST_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DVAMM_WERROR=$(WERROR) \
-	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-	  -DCMAKE_INSTALL_PREFIX=$(PREFIX) -DVAMM_BUILD_PYTHON=OFF
-	cmake --build $(TEST_BUILD) -j $(JOBS)
+	$(call release_tree,$(TEST_BUILD),$(CLANG) -DVAMM_BUILD_TESTS=$(TREE_TESTS))
 
+# The C++ examples and the benchmarks' smoke runs.
+test-examples: test-build
+	ctest --test-dir $(TEST_BUILD) --output-on-failure -j $(JOBS)
+
+# The Catch2 suite in the Release tree, with the examples: the quick check while developing.
+test-cpp: TREE_TESTS := ON
 test-cpp: test-build
 	ctest --test-dir $(TEST_BUILD) --output-on-failure -j $(JOBS)
 
 test-python: wheel
 	$(VENV_PYTHON) -m pytest -q tests/python
 
-# The C++ suite again under AddressSanitizer + UndefinedBehaviorSanitizer. The suppressions are leaks
+# The Catch2 suite under AddressSanitizer + UndefinedBehaviorSanitizer. The suppressions are leaks
 # inside urdfdom 3.0 (on malformed descriptions) and libOSMesa (tests/fuzz/lsan.supp), not in vamm.
 # -O1 -g1 (line tables, enough for the sanitizers' stack traces) instead of RelWithDebInfo's -O2 -g: full
 # debug information of the Eigen-heavy tests is most of their compile time under the sanitizers (the tree
 # builds in 15 min instead of 32 on 2 cores with GCC). Built with clang, which the fuzz targets need
-# anyway: the same tree then builds in 8.6 min (GCC 14); the suite itself runs in 45 s either way.
+# anyway: the same tree then builds in 8.6 min (GCC 14); the suite itself runs in 45 s either way. -O0
+# would halve the build (3.9 min) but stretch the suite to 12.5 min (the 10^6-cycle soaks, the door trials).
 test-asan: deps
-	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
-	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" $(CLANG) \
 	  -DVAMM_SANITIZE=ON -DVAMM_WERROR=$(WERROR) \
 	  -DVAMM_BUILD_PYTHON=OFF -DVAMM_BUILD_BENCHMARKS=OFF -DVAMM_BUILD_EXAMPLES=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
@@ -92,7 +103,7 @@ test-wheel: wheel
 
 # One make per stage, each timed, so that a CI log shows where its time goes (the dependency check that
 # each stage repeats takes about a second).
-TEST_STAGES := test-cpp test-python test-consumer test-firmware test-asan test-aarch64 test-wheel test-fuzz
+TEST_STAGES := test-examples test-python test-consumer test-firmware test-asan test-aarch64 test-wheel test-fuzz
 test:
 	@start=$$(date +%s)
 	for stage in $(TEST_STAGES); do
@@ -143,26 +154,36 @@ bench: build wheel
 	$(VENV_PYTHON) benchmarks/bench_python.py --out $(BENCH_RESULTS)/python.json
 	$(PYTHON) benchmarks/performance_table.py $(BENCH_RESULTS)
 
-# libFuzzer targets (tests/fuzz) under ASan + UBSan: replay the committed seed corpus, then fuzz each
-# target for FUZZ_SECONDS. New inputs go to a scratch directory; the corpus in the repository is only read.
+# libFuzzer targets (tests/fuzz) under ASan + UBSan: replay the committed seed corpus, then fuzz the targets
+# side by side for FUZZ_SECONDS each (three on 2 cores: about 30 CPU seconds each at 45). New inputs go to a
+# scratch directory; the corpus in the repository is only read.
 FUZZ_BUILD ?= build/fuzz
-FUZZ_SECONDS ?= 30
+FUZZ_SECONDS ?= 45
 FUZZ_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
             LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp
 test-fuzz: deps
 	cmake -S tests/fuzz -B $(FUZZ_BUILD) -G Ninja -DCMAKE_CXX_COMPILER=clang++
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
 	$(FUZZ_ENV) ctest --test-dir $(FUZZ_BUILD) --output-on-failure
+	names=(); pids=()
 	for fuzzer in $(FUZZ_BUILD)/fuzz_*; do
 	  [ -x "$$fuzzer" ] || continue
 	  name=$$(basename $$fuzzer); name=$${name#fuzz_}
 	  scratch=$(FUZZ_BUILD)/scratch/$$name; mkdir -p $$scratch $(FUZZ_BUILD)/artifacts
 	  dict=$$([ -f tests/fuzz/$$name.dict ] && echo -dict=tests/fuzz/$$name.dict || true)
 	  echo "fuzzing $$name for $(FUZZ_SECONDS) s"
-	  log=$(FUZZ_BUILD)/fuzz_$$name.log
-	  if ! $(FUZZ_ENV) $$fuzzer -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-	      -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$name- $$dict $$scratch tests/fuzz/corpus/$$name > $$log 2>&1; then
-	    tail -n 60 $$log; echo "fuzz_$$name failed: the input is in $(FUZZ_BUILD)/artifacts"; exit 1
-	  fi
-	  grep -E "^Done|stat::number_of_executed_units|stat::peak_rss_mb" $$log
+	  $(FUZZ_ENV) $$fuzzer -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+	    -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$name- $$dict $$scratch tests/fuzz/corpus/$$name \
+	    > $(FUZZ_BUILD)/fuzz_$$name.log 2>&1 &
+	  names+=($$name); pids+=($$!)
 	done
+	failed=0
+	for i in "$${!pids[@]}"; do
+	  name=$${names[$$i]}; log=$(FUZZ_BUILD)/fuzz_$$name.log
+	  if wait $${pids[$$i]}; then
+	    echo "fuzz_$$name:"; grep -E "^Done|stat::number_of_executed_units|stat::peak_rss_mb" $$log
+	  else
+	    tail -n 60 $$log; echo "fuzz_$$name failed: the input is in $(FUZZ_BUILD)/artifacts"; failed=1
+	  fi
+	done
+	exit $$failed
