@@ -61,10 +61,10 @@ test-build: deps
 test-examples: test-build
 	ctest --test-dir $(TEST_BUILD) --output-on-failure -j $(JOBS)
 
-# The Catch2 suite in the Release tree, with the examples: the quick check while developing.
+# The Catch2 suite in the Release tree, with the examples: the quick check while developing. The same
+# ctest run as test-examples, with the suite configured in (the variable holds for its prerequisites).
 test-cpp: TREE_TESTS := ON
-test-cpp: test-build
-	ctest --test-dir $(TEST_BUILD) --output-on-failure -j $(JOBS)
+test-cpp: test-examples
 
 test-python: wheel
 	$(VENV_PYTHON) -m pytest -q tests/python
