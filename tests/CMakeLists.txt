@@ -25,6 +25,9 @@ file(GLOB VAMM_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/tes
 foreach(source ${VAMM_CORE_TESTS})
   vamm_add_test(${source})
 endforeach()
+# The firmware's two units (one per scalar type) are linked in and called through their entry points.
+target_sources(test_firmware_cycle PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/firmware/controller_cycle_float.cpp
+                                           ${CMAKE_CURRENT_SOURCE_DIR}/firmware/controller_cycle_double.cpp)
 # Built the way firmware builds the core, so that configuration errors are shown refused without throwing.
 target_compile_options(test_no_exceptions PRIVATE -fno-exceptions -fno-rtti)
 target_compile_definitions(test_no_exceptions PRIVATE CATCH_CONFIG_DISABLE_EXCEPTIONS)

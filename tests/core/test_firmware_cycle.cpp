@@ -1,12 +1,12 @@
-// The firmware translation unit (tests/firmware/controller_cycle.cpp, cross-built for a Cortex-M7) run
-// on the host and under qemu on aarch64: its float cycle must agree with its double cycle, and a bad
-// input must give an error status and a zero command.
+// The firmware's translation units (tests/firmware/controller_cycle_{float,double}.cpp, cross-built for a
+// Cortex-M7), linked into this test, run on the host and under qemu on aarch64: the float cycle must agree
+// with the double cycle, and a bad input must give an error status and a zero command.
 #include <catch2/catch.hpp>
 
 #include <array>
 #include <limits>
 
-#include "../firmware/controller_cycle.cpp"
+#include "../firmware/controller_cycle.hpp"
 
 namespace {
 
@@ -25,7 +25,7 @@ CycleInputs moving_inputs() {
   CycleInputs in;
   const Eigen::Matrix<double, 7, 1> arm = vamm::gen3_q0<double>();
   for (int i = 0; i < 7; ++i) in.q[std::size_t(3 + i)] = arm(i);
-  Wmm<double> model(vamm::MecanumBase<double>(0.0759, 0.319, 0.2755), vamm::gen3_chain<double>(),
+  vamm_firmware::Wmm<double> model(vamm::MecanumBase<double>(0.0759, 0.319, 0.2755), vamm::gen3_chain<double>(),
                     vamm::mount_from_xyz_yaw(0.1, 0.0, 0.3, 0.0), 15.0);
   REQUIRE(model.update(Eigen::Map<const Eigen::Matrix<double, 10, 1>>(in.q.data())) == vamm::Status::Ok);
   const Eigen::Vector3d p = model.ee_pose().translation();

@@ -12,7 +12,8 @@ configure_file(${VAMM_SOURCE_DIR}/cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DI
 set(VAMM_FIRMWARE_FLAGS ${VAMM_MCU_FLAGS} -Os -fno-exceptions -fno-rtti -fno-math-errno -fno-threadsafe-statics
                         -ffunction-sections -fdata-sections -fcallgraph-info=su -Wall -Wextra -Werror)
 
-add_library(controller_cycle OBJECT controller_cycle.cpp)
+# One translation unit per scalar type, as a firmware image builds the one it uses; both are checked.
+add_library(controller_cycle OBJECT controller_cycle_float.cpp controller_cycle_double.cpp)
 target_include_directories(controller_cycle PRIVATE ${VAMM_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(controller_cycle PRIVATE Eigen3::Eigen)
 target_compile_features(controller_cycle PRIVATE cxx_std_17)
@@ -25,7 +26,7 @@ target_compile_definitions(controller_cycle PRIVATE EIGEN_NO_MALLOC EIGEN_NO_IO 
 string(JOIN " " VAMM_MCU_FLAGS_TEXT ${VAMM_MCU_FLAGS})
 add_custom_command(
   OUTPUT controller_cycle.elf firmware_report.txt
-  COMMAND ${CMAKE_COMMAND} -DOBJECTS="$<TARGET_OBJECTS:controller_cycle>" -DCXX=${CMAKE_CXX_COMPILER}
+  COMMAND ${CMAKE_COMMAND} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:controller_cycle>, >" -DCXX=${CMAKE_CXX_COMPILER}
           "-DFLAGS=${VAMM_MCU_FLAGS_TEXT}" -DOUT=${CMAKE_CURRENT_BINARY_DIR} -DSTACK_DIR=${CMAKE_CURRENT_BINARY_DIR}
           -DPYTHON=${Python3_EXECUTABLE} -DSTACK_REPORT=${CMAKE_CURRENT_SOURCE_DIR}/stack_report.py
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_firmware.cmake

@@ -42,7 +42,7 @@ string(REGEX MATCH "\\.text +([0-9]+)" _ "${size_text}")
 set(text_bytes ${CMAKE_MATCH_1})
 
 file(GLOB_RECURSE callgraphs ${STACK_DIR}/*.ci)
-execute_process(COMMAND ${PYTHON} ${STACK_REPORT} ${callgraphs} vamm_firmware_cycle_float vamm_firmware_cycle_double
+execute_process(COMMAND ${PYTHON} ${STACK_REPORT} ${callgraphs} --entries vamm_firmware_cycle_float vamm_firmware_cycle_double
                         vamm_firmware_init_float vamm_firmware_init_double
                 OUTPUT_VARIABLE stack_text COMMAND_ERROR_IS_FATAL ANY)
 

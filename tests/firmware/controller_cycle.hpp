@@ -1,11 +1,15 @@
 // One full controller cycle as robot firmware runs it: the Gen3 on a mecanum base, variable admittance,
-// prioritized resolution with adaptive damping and velocity limits, in float and in double. The
-// objects live in static storage (a firmware image has no heap); each call is one 1 kHz cycle.
+// prioritized resolution with adaptive damping and velocity limits, for a scalar type S. The objects live
+// in static storage (a firmware image has no heap); each call is one 1 kHz cycle. A firmware image picks
+// its scalar; controller_cycle_float.cpp and controller_cycle_double.cpp build one each, as separate
+// translation units that compile side by side.
+#pragma once
+
 #include <new>
 
 #include <vamm/vamm.hpp>
 
-namespace {
+namespace vamm_firmware {
 
 template <typename S>
 using Wmm = vamm::MobileManipulator<vamm::MecanumBase<S>, vamm::Chain<S, 7>>;
@@ -62,19 +66,16 @@ int cycle(const S* q, const S* f_ext, const S* ee_pose, const S* ee_twist, const
   return static_cast<int>(status);
 }
 
-}  // namespace
+}  // namespace vamm_firmware
 
-extern "C" int vamm_firmware_init_float() { return init<float>(); }
-extern "C" int vamm_firmware_init_double() { return init<double>(); }
-
-extern "C" int vamm_firmware_cycle_float(const float* q, const float* f_ext, const float* ee_pose,
-                                         const float* ee_twist, const float* base_ref, const float* base_rate,
-                                         float dt, float* command) {
-  return cycle(q, f_ext, ee_pose, ee_twist, base_ref, base_rate, dt, command);
-}
-
-extern "C" int vamm_firmware_cycle_double(const double* q, const double* f_ext, const double* ee_pose,
-                                          const double* ee_twist, const double* base_ref,
-                                          const double* base_rate, double dt, double* command) {
-  return cycle(q, f_ext, ee_pose, ee_twist, base_ref, base_rate, dt, command);
+// The image's entry points, one pair per scalar type (defined in controller_cycle_<scalar>.cpp): init
+// constructs the controller in static storage once (0 if valid); cycle runs one control cycle.
+extern "C" {
+int vamm_firmware_init_float();
+int vamm_firmware_init_double();
+int vamm_firmware_cycle_float(const float* q, const float* f_ext, const float* ee_pose, const float* ee_twist,
+                              const float* base_ref, const float* base_rate, float dt, float* command);
+int vamm_firmware_cycle_double(const double* q, const double* f_ext, const double* ee_pose,
+                               const double* ee_twist, const double* base_ref, const double* base_rate,
+                               double dt, double* command);
 }
