@@ -25,8 +25,9 @@ CycleInputs moving_inputs() {
   CycleInputs in;
   const Eigen::Matrix<double, 7, 1> arm = vamm::gen3_q0<double>();
   for (int i = 0; i < 7; ++i) in.q[std::size_t(3 + i)] = arm(i);
-  vamm_firmware::Wmm<double> model(vamm::MecanumBase<double>(0.0759, 0.319, 0.2755), vamm::gen3_chain<double>(),
-                    vamm::mount_from_xyz_yaw(0.1, 0.0, 0.3, 0.0), 15.0);
+  vamm_firmware::Wmm<double> model(vamm::MecanumBase<double>(0.0759, 0.319, 0.2755),
+                                   vamm::gen3_chain<double>(), vamm::mount_from_xyz_yaw(0.1, 0.0, 0.3, 0.0),
+                                   15.0);
   REQUIRE(model.update(Eigen::Map<const Eigen::Matrix<double, 10, 1>>(in.q.data())) == vamm::Status::Ok);
   const Eigen::Vector3d p = model.ee_pose().translation();
   const Eigen::Quaterniond r(model.ee_pose().linear());
