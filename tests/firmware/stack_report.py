@@ -62,10 +62,9 @@ def main(paths, entries):
     external = sorted({t for ts in calls.values() for t in ts if t not in frames})
     memo = {}
     for entry in entries:
-        roots = [n for n in names if n == entry]
-        if not roots:
+        if entry not in names:
             raise SystemExit(f"stack_report: entry point {entry} not found in {' '.join(paths)}")
-        print(f"  {entry}: {deepest(roots[0], frames, calls, memo, set())} bytes worst-case stack")
+        print(f"  {entry}: {deepest(entry, frames, calls, memo, set())} bytes worst-case stack")
     print(f"  library calls not counted: {', '.join(external) if external else 'none'}")
 
 
