@@ -101,12 +101,27 @@ void bind_scene(py::module_& m) {
       .def_readwrite("y", &DoorPlacement::y)
       .def_readwrite("yaw", &DoorPlacement::yaw);
 
+  py::class_<DoorDynamics>(m, "DoorDynamics",
+                           "The door's resistance: closer -(closer_preload + closer_rate angle) [N m], "
+                           "hinge damping [N m s/rad] and friction [N m], lever return spring "
+                           "-(lever_preload + lever_rate angle) and damping; defaults are door.xml's.")
+      .def(py::init<>())
+      .def_static("without_closer", &DoorDynamics::without_closer)
+      .def_readwrite("closer_preload", &DoorDynamics::closer_preload)
+      .def_readwrite("closer_rate", &DoorDynamics::closer_rate)
+      .def_readwrite("hinge_damping", &DoorDynamics::hinge_damping)
+      .def_readwrite("hinge_friction", &DoorDynamics::hinge_friction)
+      .def_readwrite("lever_preload", &DoorDynamics::lever_preload)
+      .def_readwrite("lever_rate", &DoorDynamics::lever_rate)
+      .def_readwrite("lever_damping", &DoorDynamics::lever_damping);
+
   py::class_<SceneSpec>(m, "SceneSpec")
       .def(py::init<>())
       .def_static("door_opening", &SceneSpec::door_opening)
       .def_static("hand_guiding", &SceneSpec::hand_guiding)
       .def_readwrite("door", &SceneSpec::door)
       .def_readwrite("door_placement", &SceneSpec::door_placement)
+      .def_readwrite("door_dynamics", &SceneSpec::door_dynamics)
       .def_readwrite("obstacles", &SceneSpec::obstacles);
 
   m.def("compose_scene_xml", &compose_scene_xml, py::arg("spec"), "Top-level MJCF text of a scene.");

@@ -1,7 +1,9 @@
 <!--
   The default door: a hinged panel in a wall, with a spring-return lever handle and a latch. The numbers
   are those of an ordinary interior door (REFERENCE section 5: DoorGym ranges, building codes), not
-  tuned to make any controller look good. Loads on its own; the scenes include it.
+  tuned to make any controller look good. Loads on its own; the scenes include it. A composed scene sets
+  the hinge's and the lever's springs, damping and friction from its SceneSpec.door_dynamics, whose
+  defaults are this file's (vamm::sim::DoorDynamics; a test holds the two equal).
 
   Frame "door_frame": its origin is the hinge axis at floor level. Local axes: x along the closed panel
   from the hinge to the free edge, y the push (opening) direction, z up. The harness may move the

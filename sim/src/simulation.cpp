@@ -141,12 +141,12 @@ std::string models_dir_of(const SimulationOptions& options) {
 
 Simulation::Simulation(const SceneSpec& scene, const SimulationOptions& options)
     : Simulation(Physics::from_xml(compose_scene_xml(scene), models_dir_of(options) + "/vamm_scene.xml"),
-                 options, scene.door ? &scene.door_placement : nullptr) {}
+                 options, scene.door ? &scene : nullptr) {}
 
 Simulation::Simulation(const std::string& mjcf_path, const SimulationOptions& options)
     : Simulation(Physics::from_file(mjcf_path), options, nullptr) {}
 
-Simulation::Simulation(Physics physics, const SimulationOptions& options, const DoorPlacement* door)
+Simulation::Simulation(Physics physics, const SimulationOptions& options, const SceneSpec* scene)
     : physics_(std::move(physics)), options_(options), estimator_(options.estimator) {
   const double ratio = options_.control_period / physics_.timestep();
   substeps_ = static_cast<int>(std::lround(ratio));
@@ -163,7 +163,10 @@ Simulation::Simulation(Physics physics, const SimulationOptions& options, const 
                           std::to_string(options_.torque_noise.delay_cycles) + " must be >= 0");
   bind_elements();
   read_geometry();
-  if (door != nullptr && has_door()) place_door(*door);
+  if (scene != nullptr && has_door()) {
+    place_door(scene->door_placement);
+    set_door_dynamics(scene->door_dynamics);
+  }
 
   std::vector<int> arm_bodies;
   const int arm_base = physics_.require_id(mjOBJ_BODY, "base_link");
@@ -257,6 +260,44 @@ void Simulation::place_door(const DoorPlacement& placement) {
   m->body_quat[4 * frame + 1] = 0.0;
   m->body_quat[4 * frame + 2] = 0.0;
   m->body_quat[4 * frame + 3] = std::sin(placement.yaw / 2);
+}
+
+namespace {
+
+double door_parameter(double value, const std::string& name, const std::string& source) {
+  if (!std::isfinite(value) || value < 0.0)
+    throw SimulationError("'" + source + "': door_dynamics." + name + " = " + std::to_string(value) +
+                          " must be finite and >= 0");
+  return value;
+}
+
+// A joint spring of MuJoCo from a preload at the joint's zero and a rate: stiffness `rate` about the
+// reference angle -preload / rate.
+void set_spring(mjModel* m, int joint, double preload, double rate, const std::string& name,
+                const std::string& source) {
+  preload = door_parameter(preload, name + "_preload", source);
+  rate = door_parameter(rate, name + "_rate", source);
+  if (preload > 0.0 && rate == 0.0)
+    throw SimulationError("'" + source + "': door_dynamics." + name + "_preload = " +
+                          std::to_string(preload) + " needs a positive " + name +
+                          "_rate (a joint spring about a reference angle)");
+  m->jnt_stiffness[joint] = rate;
+  m->qpos_spring[m->jnt_qposadr[joint]] = rate > 0.0 ? -preload / rate : 0.0;
+}
+
+}  // namespace
+
+void Simulation::set_door_dynamics(const DoorDynamics& dynamics) {
+  mjModel* m = physics_.model();
+  const std::string& source = physics_.source();
+  const int hinge = physics_.require_id(mjOBJ_JOINT, "door_hinge");
+  const int lever = physics_.require_id(mjOBJ_JOINT, "lever_hinge");
+  set_spring(m, hinge, dynamics.closer_preload, dynamics.closer_rate, "closer", source);
+  set_spring(m, lever, dynamics.lever_preload, dynamics.lever_rate, "lever", source);
+  const int hinge_dof = m->jnt_dofadr[hinge];
+  m->dof_damping[hinge_dof] = door_parameter(dynamics.hinge_damping, "hinge_damping", source);
+  m->dof_frictionloss[hinge_dof] = door_parameter(dynamics.hinge_friction, "hinge_friction", source);
+  m->dof_damping[m->jnt_dofadr[lever]] = door_parameter(dynamics.lever_damping, "lever_damping", source);
 }
 
 MecanumBase<double> Simulation::mecanum_base() const {

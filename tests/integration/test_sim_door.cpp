@@ -97,6 +97,59 @@ TEST_CASE("the hinge carries the stated closer, damping and friction loss") {
   CHECK(d->qfrc_passive[dof_of(sim, "lever_hinge")] == Approx(-(0.5 + 0.6)).epsilon(1e-6));
 }
 
+TEST_CASE("the scene's door dynamics set the closer, the hinge's dissipation and the lever's spring") {
+  vamm::sim::SceneSpec spec = door_only();
+  spec.door_dynamics = vamm::sim::DoorDynamics::without_closer();
+  spec.door_dynamics.hinge_damping = 1.0;
+  spec.door_dynamics.hinge_friction = 0.3;
+  spec.door_dynamics.lever_preload = 0.25;
+  spec.door_dynamics.lever_rate = 0.5;
+  spec.door_dynamics.lever_damping = 0.01;
+  Simulation sim(spec, options());
+  const mjModel* m = sim.physics().model();
+  mjData* d = sim.physics().data();
+  CHECK(m->dof_damping[dof_of(sim, "door_hinge")] == 1.0);
+  CHECK(m->dof_frictionloss[dof_of(sim, "door_hinge")] == 0.3);
+  CHECK(m->dof_damping[dof_of(sim, "lever_hinge")] == 0.01);
+  // MuJoCo's passive force at rest is the reference: no closer torque at any angle, the lever's
+  // -(0.25 + 0.5 phi).
+  const int hinge = mj_name2id(m, mjOBJ_JOINT, "door_hinge");
+  const int lever = mj_name2id(m, mjOBJ_JOINT, "lever_hinge");
+  for (double angle : {0.0, 0.5, 1.2}) {
+    d->qpos[m->jnt_qposadr[hinge]] = angle;
+    d->qpos[m->jnt_qposadr[lever]] = 0.5 * angle;
+    sim.physics().synchronize();
+    mj_passive(m, d);
+    CHECK(d->qfrc_passive[dof_of(sim, "door_hinge")] == Approx(0.0).margin(1e-12));
+    CHECK(d->qfrc_passive[dof_of(sim, "lever_hinge")] == Approx(-(0.25 + 0.25 * angle)).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("bad door dynamics are refused at construction, naming the field") {
+  const auto refused = [](vamm::sim::DoorDynamics dynamics, const std::string& field) {
+    vamm::sim::SceneSpec spec = door_only();
+    spec.door_dynamics = dynamics;
+    try {
+      Simulation sim(spec, options());
+      FAIL("accepted door_dynamics with a bad " << field);
+    } catch (const vamm::sim::SimulationError& e) {
+      CHECK(std::string(e.what()).find("door_dynamics." + field) != std::string::npos);
+    }
+  };
+  vamm::sim::DoorDynamics dynamics;
+  dynamics.closer_rate = -1.0;
+  refused(dynamics, "closer_rate");
+  dynamics = vamm::sim::DoorDynamics();
+  dynamics.hinge_friction = std::nan("");
+  refused(dynamics, "hinge_friction");
+  dynamics = vamm::sim::DoorDynamics();
+  dynamics.lever_rate = 0.0;  // the 0.5 N m preload stays: a spring needs a rate
+  refused(dynamics, "lever_preload");
+  dynamics = vamm::sim::DoorDynamics();
+  dynamics.lever_damping = -0.1;
+  refused(dynamics, "lever_damping");
+}
+
 TEST_CASE("the latch holds the door against a push until the lever passes 35 degrees, then it swings") {
   Simulation sim(door_only(), options());
   mjData* d = sim.physics().data();

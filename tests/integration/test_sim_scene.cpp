@@ -75,6 +75,16 @@ TEST_CASE("the composed default door scene is the static scene_door.xml") {
     }
   }
   CHECK(composed.q().isApprox(loaded.q()));
+  // The door's resistance as the scene sets it (DoorDynamics' defaults) is door.xml's.
+  for (int j = 0; j < a->njnt; ++j) {
+    INFO(mj_id2name(a, mjOBJ_JOINT, j));
+    CHECK(a->jnt_stiffness[j] == Approx(b->jnt_stiffness[j]).margin(1e-12));
+    CHECK(a->qpos_spring[a->jnt_qposadr[j]] == Approx(b->qpos_spring[b->jnt_qposadr[j]]).margin(1e-8));
+  }
+  for (int v = 0; v < a->nv; ++v) {
+    CHECK(a->dof_damping[v] == Approx(b->dof_damping[v]).margin(1e-12));
+    CHECK(a->dof_frictionloss[v] == Approx(b->dof_frictionloss[v]).margin(1e-12));
+  }
 }
 
 TEST_CASE("the tool site at q0 is the paper's x_e0 on the deck, tool z along +x") {

@@ -205,6 +205,39 @@ def test_admittance_overrides_replace_only_the_named_fields_and_pickle(tmp_path)
         door.prepare({"config": cfg, "name": "scenario1", "index": 0, "law": "variable", "seed": 1, "trial": 0})
 
 
+def test_a_door_without_a_closer_needs_the_closers_torque_less_at_the_handle(tmp_path):
+    """[door.dynamics] reaches the true door: the same trial (layout, sensors, plan) with the closer
+    removed pushes the door open with less tangential force, by the closer's own law, (4 + 3 theta) N m
+    over the grasp point's distance from the hinge, averaged over phase E. The door's damping and
+    friction stay and cancel in the difference."""
+    from vamm.experiments import common
+
+    (tmp_path / "free.toml").write_text("[door.dynamics]\ncloser_preload = 0.0\ncloser_rate = 0.0\n")
+    free_cfg = common.load_config(tmp_path / "free.toml")
+    assert door.door_dynamics(free_cfg["door"]["dynamics"]).closer_rate == 0.0
+    with pytest.raises(ValueError, match="no field 'closer_stiffness'"):
+        door.door_dynamics({"closer_stiffness": 0.0})
+    seed = common.trial_seeds(1, "door", 1)[0]
+    spec = {"name": "scenario1", "index": 0, "law": "variable", "seed": seed, "trial": 0}
+    with concurrent.futures.ProcessPoolExecutor(max_workers=2) as pool:
+        closer, free = pool.map(door.trial, [dict(spec, config=common.load_config()),
+                                             dict(spec, config=free_cfg)])
+
+    def tangential_and_closer(log):
+        e = log["phase"][:, 0] == 5
+        radial = log["ee"][e, :2] - log["hinge"][:2]
+        distance = np.linalg.norm(radial, axis=1)
+        tangent = np.stack([-radial[:, 1], radial[:, 0]], axis=1) / distance[:, None]
+        tangential = np.abs((log["true"][e, :2] * tangent).sum(axis=1))
+        return tangential.mean(), ((4.0 + 3.0 * log["door"][e, 0]) / distance).mean()
+
+    assert closer["success"] and free["success"]
+    with_closer, closer_force = tangential_and_closer(closer["log"])
+    without, _ = tangential_and_closer(free["log"])
+    assert with_closer - without == pytest.approx(closer_force, rel=0.1)
+    assert without < 0.25 * with_closer
+
+
 def short_tracking(executor, tmp_path):
     return experiments.run("tracking", tmp_path, trials=1, seed=9, executor=executor, duration_s=1.0,
                            progress=False)

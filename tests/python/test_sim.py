@@ -171,6 +171,34 @@ def test_a_bad_sensitivity_error_names_the_field():
         vs.load("door", options)
 
 
+def test_door_dynamics_default_to_door_xml_and_bad_values_name_the_field():
+    # door.xml as MuJoCo reads it: a joint spring is stiffness k about springref, so the torque at the
+    # joint's zero (the preload) is -k springref.
+    joints = {j.get("name"): j for j in ET.parse(pathlib.Path(vs.models_dir()) / "door.xml").iter("joint")}
+    hinge, lever = joints["door_hinge"], joints["lever_hinge"]
+    dynamics = vs.DoorDynamics()
+    assert dynamics.closer_rate == float(hinge.get("stiffness"))
+    preload = {j.get("name"): -float(j.get("stiffness")) * float(j.get("springref")) for j in (hinge, lever)}
+    assert dynamics.closer_preload == pytest.approx(preload["door_hinge"])
+    assert (dynamics.hinge_damping, dynamics.hinge_friction) == (float(hinge.get("damping")),
+                                                                 float(hinge.get("frictionloss")))
+    assert dynamics.lever_rate == float(lever.get("stiffness"))
+    assert dynamics.lever_preload == pytest.approx(preload["lever_hinge"])
+    assert dynamics.lever_damping == float(lever.get("damping"))
+    free = vs.DoorDynamics.without_closer()
+    assert (free.closer_preload, free.closer_rate, free.hinge_damping) == (0.0, 0.0, dynamics.hinge_damping)
+    spec = vs.SceneSpec.door_opening()
+    spec.door_dynamics = free
+    assert vs.load(spec).has_door
+    spec.door_dynamics.closer_preload = 2.0  # a preload without a rate: no joint spring can hold it
+    with pytest.raises(vs.SimulationError, match="door_dynamics.closer_preload"):
+        vs.load(spec)
+    spec.door_dynamics = vs.DoorDynamics()
+    spec.door_dynamics.hinge_damping = -1.0
+    with pytest.raises(vs.SimulationError, match="door_dynamics.hinge_damping"):
+        vs.load(spec)
+
+
 def test_the_grip_closing_time_comes_from_the_scene_and_is_validated():
     grasp_xml = ET.parse(pathlib.Path(vs.models_dir()) / "grasp.xml")
     stated = float(grasp_xml.find(".//numeric[@name='vamm_grip_closing_time']").get("data"))

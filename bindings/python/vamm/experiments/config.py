@@ -75,6 +75,11 @@ CONFIG = {
         # 1.15 m in x and 0.28 m in y at constant yaw around one box); scenarios 2 and 3 shift the box by
         # 0.4 m in +y each time (Fig. 15).
         "trials_per_scenario": 4,  # paper Table 5
+        # The true door's resistance, overrides of vamm.sim.DoorDynamics (door.xml's interior door with a
+        # closer: 4 N m at closed plus 3 N m/rad, hinge damping 2 N m s/rad and friction 0.5 N m, the
+        # lever's return spring 0.5 N m plus 1 N m/rad). In a TOML file e.g. [door.dynamics]
+        # closer_preload = 0.0 and closer_rate = 0.0 for a door without a closer. None by default.
+        "dynamics": {},
         "duration_limit_s": 45.0,  # a trial that has not finished E by then counts as failed
         "obstacle_x_m": 0.7,
         "obstacle_y0_m": -0.35,  # scenario k: y0 + 0.4 k

@@ -56,6 +56,20 @@ def estimated_door_parameters(cfg):
     return p
 
 
+def door_dynamics(overrides=None):
+    """vamm.sim.DoorDynamics, door.xml's with overrides by field name (plain data, as the config holds
+    them: {"closer_preload": 0.0, "closer_rate": 0.0} is a door without a closer). An unknown field raises
+    ValueError naming it; the simulation refuses bad values when it loads the scene."""
+    import vamm.sim
+
+    dynamics = vamm.sim.DoorDynamics()
+    for name, value in (overrides or {}).items():
+        if name.startswith("_") or not hasattr(dynamics, name) or callable(getattr(dynamics, name)):
+            raise ValueError(f"door.dynamics: vamm.sim.DoorDynamics has no field '{name}'")
+        setattr(dynamics, name, float(value))
+    return dynamics
+
+
 # Sensing variants of the harness (SENSING): the default sensor model, the ideal one, and the default with
 # one of its error sources removed, to attribute the wrench the tool carries to its causes.
 SENSING = ["default", "ideal", "no_torque_bias", "no_torque_scale_error", "no_torque_noise", "no_model_errors"]
@@ -125,6 +139,7 @@ def prepare(spec):
     true_box, mapped_box = layout(cfg, index, rng)
     size = dc["obstacle_size_m"]
     scene = vamm.sim.SceneSpec.door_opening()
+    scene.door_dynamics = door_dynamics(dc["dynamics"])
     scene.obstacles = [vamm.sim.BoxObstacle(x=true_box[0], y=true_box[1], yaw=0.0, length=size, width=size,
                                             height=dc["obstacle_height_m"])]
     sim = vamm.sim.load(scene, sensing_options(spec.get("sensing", "default")), seed=spec["seed"])

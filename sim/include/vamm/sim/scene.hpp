@@ -1,7 +1,7 @@
 #pragma once
 // Scenes composed from the model files in sim/models: the WMM, optionally the default door, and box
 // obstacles on the ground placed by parameters. compose_scene_xml() writes the top-level MJCF that
-// includes the model files; Simulation loads it and then places the door.
+// includes the model files; Simulation loads it, then places the door and sets its dynamics.
 #include <string>
 #include <vector>
 
@@ -28,9 +28,33 @@ struct DoorPlacement {
   double yaw = -1.5707963267948966;
 };
 
+// The door's resistance, set on the loaded model: the closer, a hinge spring that always closes (its torque
+// is -(closer_preload + closer_rate * angle)), the hinge's viscous damping and dry friction, and the
+// lever's return spring (-(lever_preload + lever_rate * angle)) and damping. The defaults are door.xml's,
+// an interior door with a closer (the file gives their reasons; a test holds the two equal);
+// without_closer() is the same door with none, as most residential doors hang. A preload needs a
+// positive rate: MuJoCo's joint spring is a rate about a reference angle, which sits at -preload / rate.
+struct DoorDynamics {
+  double closer_preload = 4.0;   // N m at closed
+  double closer_rate = 3.0;      // N m/rad
+  double hinge_damping = 2.0;    // N m s/rad
+  double hinge_friction = 0.5;   // N m
+  double lever_preload = 0.5;    // N m at rest, holding the lever against its stop and its own weight
+  double lever_rate = 1.0;       // N m/rad
+  double lever_damping = 0.02;   // N m s/rad
+
+  static DoorDynamics without_closer() {
+    DoorDynamics dynamics;
+    dynamics.closer_preload = 0.0;
+    dynamics.closer_rate = 0.0;
+    return dynamics;
+  }
+};
+
 struct SceneSpec {
   bool door = true;
   DoorPlacement door_placement;
+  DoorDynamics door_dynamics;
   std::vector<BoxObstacle> obstacles;
 
   // The door-opening scene of scene_door.xml: door ahead, one box on the straight path to it.

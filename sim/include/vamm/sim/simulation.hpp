@@ -250,10 +250,11 @@ class Simulation {
   static Servo servo_of(const Physics& physics, const char* name, int dof);
   void drive(const Servo& servo, double target, double feedforward);
 
-  Simulation(Physics physics, const SimulationOptions& options, const DoorPlacement* door);
+  Simulation(Physics physics, const SimulationOptions& options, const SceneSpec* scene);
   void bind_elements();
   void read_geometry();
   void place_door(const DoorPlacement& placement);
+  void set_door_dynamics(const DoorDynamics& dynamics);
   void clear_history();
   void before_dynamics();
   void update_grip();
