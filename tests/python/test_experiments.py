@@ -238,6 +238,44 @@ def test_a_door_without_a_closer_needs_the_closers_torque_less_at_the_handle(tmp
     assert without < 0.25 * with_closer
 
 
+def test_estimator_overrides_set_the_named_fields_and_the_filter_follows_its_cutoff():
+    """[door.estimator] replaces the named fields of the trial's estimator configuration on top of its
+    sensing variant. The filter's step response is the reference: with ideal sensing the raw estimate is
+    the applied wrench from the first cycle on, and a first-order low-pass at f reaches
+    1 - exp(-2 pi f t) of it."""
+    import vamm
+    import vamm.sim as vsim
+
+    library = vamm.WrenchEstimatorConfig()
+    options = door.sensing_options("default", {"cutoff_hz": 5.0})
+    assert options.estimator.cutoff_hz == 5.0
+    assert (options.estimator.damping_threshold, options.estimator.max_damping) == (
+        library.damping_threshold, library.max_damping)
+    assert door.sensing_options("ideal", {"cutoff_hz": 5.0}).estimator.max_damping == 0.0  # ideal's own
+    with pytest.raises(ValueError, match="no field 'cutoff'"):
+        door.sensing_options("default", {"cutoff": 5.0})
+    with pytest.raises(ValueError, match="cutoff_hz"):
+        vsim.load("hand_guiding", door.sensing_options("default", {"cutoff_hz": -1.0}))
+
+    sim = vsim.load("hand_guiding", door.sensing_options("ideal", {"cutoff_hz": 5.0}))
+    hold = sim.arm_positions
+
+    def step():
+        sim.set_arm_velocities(5.0 * (hold - sim.arm_positions))
+        sim.step()
+        return sim.measurement
+
+    for _ in range(20):  # the filter starts at its first raw estimate: zero, with nothing on the tool
+        np.testing.assert_allclose(step().estimated_wrench, np.zeros(6), atol=1e-9)
+    wrench = np.array([5.0, -3.0, 4.0, 0.2, 0.1, -0.1])
+    sim.apply_tool_wrench(wrench)
+    for k in range(1, 101):
+        m = step()
+        np.testing.assert_allclose(m.estimated_raw, wrench, atol=1e-6)
+        expected = 1.0 - np.exp(-2.0 * np.pi * 5.0 * k * sim.control_period)
+        np.testing.assert_allclose(m.estimated_wrench, expected * wrench, atol=1e-6)
+
+
 def short_tracking(executor, tmp_path):
     return experiments.run("tracking", tmp_path, trials=1, seed=9, executor=executor, duration_s=1.0,
                            progress=False)

@@ -80,6 +80,11 @@ CONFIG = {
         # lever's return spring 0.5 N m plus 1 N m/rad). In a TOML file e.g. [door.dynamics]
         # closer_preload = 0.0 and closer_rate = 0.0 for a door without a closer. None by default.
         "dynamics": {},
+        # Overrides of the wrench estimator's configuration (vamm.WrenchEstimatorConfig: cutoff_hz, the
+        # first-order low-pass on the estimate, 20 Hz; damping_threshold 0.1 and max_damping 0.04, the
+        # adaptive damping of (J^T)^+), applied on top of the trial's sensing variant. In a TOML file e.g.
+        # [door.estimator] cutoff_hz = 5.0. None by default.
+        "estimator": {},
         "duration_limit_s": 45.0,  # a trial that has not finished E by then counts as failed
         "obstacle_x_m": 0.7,
         "obstacle_y0_m": -0.35,  # scenario k: y0 + 0.4 k

@@ -56,18 +56,22 @@ def estimated_door_parameters(cfg):
     return p
 
 
+def _set_fields(target, overrides, what):
+    """target with the named fields of overrides (plain numbers) set; an unknown name raises ValueError."""
+    for name, value in (overrides or {}).items():
+        if name.startswith("_") or not hasattr(target, name) or callable(getattr(target, name)):
+            raise ValueError(f"{what}: {type(target).__name__} has no field '{name}'")
+        setattr(target, name, float(value))
+    return target
+
+
 def door_dynamics(overrides=None):
     """vamm.sim.DoorDynamics, door.xml's with overrides by field name (plain data, as the config holds
     them: {"closer_preload": 0.0, "closer_rate": 0.0} is a door without a closer). An unknown field raises
     ValueError naming it; the simulation refuses bad values when it loads the scene."""
     import vamm.sim
 
-    dynamics = vamm.sim.DoorDynamics()
-    for name, value in (overrides or {}).items():
-        if name.startswith("_") or not hasattr(dynamics, name) or callable(getattr(dynamics, name)):
-            raise ValueError(f"door.dynamics: vamm.sim.DoorDynamics has no field '{name}'")
-        setattr(dynamics, name, float(value))
-    return dynamics
+    return _set_fields(vamm.sim.DoorDynamics(), overrides, "door.dynamics")
 
 
 # Sensing variants of the harness (SENSING): the default sensor model, the ideal one, and the default with
@@ -75,14 +79,22 @@ def door_dynamics(overrides=None):
 SENSING = ["default", "ideal", "no_torque_bias", "no_torque_scale_error", "no_torque_noise", "no_model_errors"]
 
 
-def sensing_options(name):
-    """vamm.sim.SimulationOptions of one SENSING variant."""
+def sensing_options(name, estimator=None):
+    """vamm.sim.SimulationOptions of one SENSING variant, its wrench estimator's configuration with the
+    fields of `estimator` (door.estimator: e.g. {"cutoff_hz": 5.0}) replaced."""
     import vamm.sim
 
     if name not in SENSING:
         raise ValueError(f"sensing {name!r}: expected one of {SENSING}")
-    if name == "ideal":
-        return vamm.sim.SimulationOptions.ideal()
+    options = vamm.sim.SimulationOptions.ideal() if name == "ideal" else _sensor_errors(name)
+    options.estimator = _set_fields(options.estimator, estimator, "door.estimator")
+    return options
+
+
+def _sensor_errors(name):
+    """The default sensor model with the error source that SENSING's `name` removes removed."""
+    import vamm.sim
+
     options = vamm.sim.SimulationOptions()
     noise, errors = options.torque_noise, options.model_errors
     if name == "no_torque_bias":
@@ -142,7 +154,8 @@ def prepare(spec):
     scene.door_dynamics = door_dynamics(dc["dynamics"])
     scene.obstacles = [vamm.sim.BoxObstacle(x=true_box[0], y=true_box[1], yaw=0.0, length=size, width=size,
                                             height=dc["obstacle_height_m"])]
-    sim = vamm.sim.load(scene, sensing_options(spec.get("sensing", "default")), seed=spec["seed"])
+    options = sensing_options(spec.get("sensing", "default"), dc["estimator"])
+    sim = vamm.sim.load(scene, options, seed=spec["seed"])
     sim.reset(vamm.sim.Simulation.paper_q0())
     wmm = common.wmm_model(sim, cfg)
     q = sim.measurement.q
