@@ -128,7 +128,8 @@ def test_door_one_trial_per_scenario(tmp_path):
     # Reported, not asserted: the door swings wherever the tool pushes it, so the force of phases D-E is
     # mostly the door's own resistance (closer, damping, friction: about 10 N at the handle, the
     # tangential component) under either law; the stiffness sets only the radial and vertical mismatch
-    # forces. Measured fixed / variable: about 1.1, not the issue's >= 1.3.
+    # forces, and the law softens little at the low forces of a door without a closer. Measured fixed /
+    # variable over ten seeds: 1.10-1.30 with the closer, 1.08-1.33 without, not the issue's >= 1.3.
     assert summary["fixed_to_variable_peak_force_ratio"] > 0.0
     # Wrench observability over D-E: a Gen3 holding a door handle stays clear of rank loss.
     for name in ("scenario1", "scenario2", "scenario3", "scenario1_fixed"):
