@@ -27,3 +27,4 @@
 #include "vamm/door.hpp"
 #include "vamm/door_sequencer.hpp"
 #include "vamm/door_trajectory.hpp"
+#include "vamm/hinge_estimator.hpp"

@@ -44,6 +44,31 @@ def test_default_door_matches_the_door_model():
     np.testing.assert_allclose(door.hinge_axis, [0, 0, 1], atol=1e-12)
 
 
+def test_the_hinge_estimator_finds_the_hinge_from_the_swung_grasp_point():
+    door = vamm.Door()
+    estimator = vamm.HingeEstimator()
+    for angle in np.linspace(0.0, 0.7, 120):  # the lever held at 0.6 rad while the door swings 40 degrees
+        assert estimator.add(np.asarray(door.grasp_position(0.6, angle))[:2]) == vamm.Status.OK
+    assert estimator.ready
+    np.testing.assert_allclose(estimator.center, np.asarray(door.hinge_position)[:2], atol=1e-9)
+    radius = np.linalg.norm((np.asarray(door.grasp_position(0.6, 0.0)) - door.hinge_position)[:2])
+    assert estimator.radius == pytest.approx(radius, rel=1e-9)
+    assert estimator.arc == pytest.approx(0.7, rel=1e-9)
+    assert estimator.center_error < 1e-6 and estimator.rms_distance < 1e-7
+    center = np.array(estimator.center)
+    assert estimator.add([float("nan"), 0.0]) == vamm.Status.NON_FINITE_INPUT
+    np.testing.assert_array_equal(estimator.center, center)  # the bad sample changed nothing
+    # A path too short to tell a circle from a line: 2 degrees of swing.
+    short = vamm.HingeEstimator()
+    for angle in np.linspace(0.0, np.radians(2.0), 20):
+        short.add(np.asarray(door.grasp_position(0.6, angle))[:2])
+    assert not short.ready
+    config = vamm.HingeEstimatorConfig()
+    config.min_arc = -1.0
+    with pytest.raises(ValueError, match="min_arc"):
+        vamm.HingeEstimator(config)
+
+
 def test_press_and_swing_arcs_against_rotations_computed_here():
     door = vamm.Door()
     hinge = door.hinge_position

@@ -35,6 +35,8 @@ METRICS = ["peak_mb_error_mm", "rms_mb_error_mm", "peak_ee_force_n", "peak_ee_to
 PUSH_METRICS = ["push_force_tangential_n", "push_force_radial_n", "push_force_vertical_n",
                 "push_torque_lever_axis_nm", "push_torque_vertical_nm", "push_estimate_error_lever_axis_nm",
                 "push_estimate_error_vertical_nm", "push_lever_angle_rad"]
+# The hinge fitted to the grasp point's path over phase E (hinge_fit), against the true door.
+HINGE_METRICS = ["push_hinge_fit_error_mm", "push_hinge_fit_radius_error_mm", "push_hinge_fit_arc_deg"]
 
 
 def layout(cfg, index, rng):
@@ -435,6 +437,27 @@ def push_decomposition(log):
     }
 
 
+def hinge_fit(log):
+    """The hinge as a robot could find it from its own motion: vamm.HingeEstimator (least-squares circle)
+    over the tool point's horizontal path through phase E, while the grasped handle swings with the door.
+    Its centre's distance from the true hinge axis and its radius less the tool point's mean distance from
+    that axis, in mm (the plan's radius is hinge_radius_error_m too long), and the arc it spans. NaN where
+    E spans less than the estimator's min_arc."""
+    import vamm
+
+    estimator = vamm.HingeEstimator()
+    e = log["phase"][:, 0] == 5
+    for point in log["ee"][e, :2]:
+        estimator.add(point)
+    if not estimator.ready:
+        return {key: float("nan") for key in HINGE_METRICS}
+    hinge = log["hinge"][:2]
+    distance = np.linalg.norm(log["ee"][e, :2] - hinge, axis=1).mean()
+    return {"push_hinge_fit_error_mm": float(np.linalg.norm(np.asarray(estimator.center) - hinge) * 1e3),
+            "push_hinge_fit_radius_error_mm": float((estimator.radius - distance) * 1e3),
+            "push_hinge_fit_arc_deg": float(np.degrees(estimator.arc))}
+
+
 def arm_sigma_min(q_arm, tool_length):
     """Smallest singular value of the Gen3's 6 x 7 Jacobian at the tool point (rows [v; w]), one per row
     of q_arm (n x 7): how well the joint torques observe a wrench at the tool. The estimator's
@@ -476,6 +499,7 @@ def metrics(log, cfg):
         "duration_s": float(t[-1]),
         "base_travel_m": (log["base"][:, :2].max(axis=0) - log["base"][:, :2].min(axis=0)).tolist(),
         **push_decomposition(log),
+        **hinge_fit(log),
     }
 
 
@@ -496,7 +520,7 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
         block = {"success_rate": float(np.mean([r["success"] for r in mine])), "law": law,
                  "successes": int(sum(r["success"] for r in mine)), "trials": len(mine),
                  "regrasped": int(sum(r["metrics"]["grasp_attempts"] > 1 for r in mine))}
-        for key in METRICS + PUSH_METRICS:
+        for key in METRICS + PUSH_METRICS + HINGE_METRICS:
             block[key] = common.mean_std([r["metrics"][key] for r in mine])
         block["base_travel_m"] = np.mean([r["metrics"]["base_travel_m"] for r in mine], axis=0).tolist()
         failure_keys = ("grasped", "latch_released", "finished", "final_phase", "grasp_attempts")
@@ -665,7 +689,7 @@ def table(summary):
                         ("peak_ee_torque_nm", 2), ("min_obstacle_clearance_m", 3), ("door_angle_rad", 3),
                         ("min_arm_sigma_de", 3),
                         ("oscillation_force_pp_n", 2), ("oscillation_torque_pp_nm", 3),
-                        *((key, 2) for key in PUSH_METRICS)):
+                        *((key, 2) for key in PUSH_METRICS + HINGE_METRICS)):
         cells = []
         for name, _, _ in SCENARIOS:
             cell = common.fmt(summary[name][key], digits)
