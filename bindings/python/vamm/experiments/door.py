@@ -36,7 +36,8 @@ PUSH_METRICS = ["push_force_tangential_n", "push_force_radial_n", "push_force_ve
                 "push_torque_lever_axis_nm", "push_torque_vertical_nm", "push_estimate_error_lever_axis_nm",
                 "push_estimate_error_vertical_nm", "push_lever_angle_rad"]
 # The hinge fitted to the grasp point's path over phase E (hinge_fit), against the true door.
-HINGE_METRICS = ["push_hinge_fit_error_mm", "push_hinge_fit_radius_error_mm", "push_hinge_fit_arc_deg"]
+HINGE_METRICS = ["push_hinge_fit_error_mm", "push_hinge_fit_radius_error_mm", "push_hinge_fit_arc_deg",
+                 "push_hinge_ready_error_mm", "push_hinge_ready_door_deg"]
 
 
 def layout(cfg, index, rng):
@@ -440,22 +441,27 @@ def push_decomposition(log):
 def hinge_fit(log):
     """The hinge as a robot could find it from its own motion: vamm.HingeEstimator (least-squares circle)
     over the tool point's horizontal path through phase E, while the grasped handle swings with the door.
-    Its centre's distance from the true hinge axis and its radius less the tool point's mean distance from
-    that axis, in mm (the plan's radius is hinge_radius_error_m too long), and the arc it spans. NaN where
-    E spans less than the estimator's min_arc."""
+    At the end of E: its centre's distance from the true hinge axis and its radius less the tool point's
+    mean distance from that axis, in mm (the plan's radius is hinge_radius_error_m too long), and the arc
+    it spans. When it first became ready, as a robot re-planning the swing online would take it: the
+    centre's distance from the true axis, and the door's angle then. NaN where it never became ready."""
     import vamm
 
     estimator = vamm.HingeEstimator()
     e = log["phase"][:, 0] == 5
-    for point in log["ee"][e, :2]:
+    hinge, ready = log["hinge"][:2], {}
+    for point, door_angle in zip(log["ee"][e, :2], log["door"][e, 0]):
         estimator.add(point)
+        if estimator.ready and not ready:
+            error = np.linalg.norm(np.asarray(estimator.center) - hinge)
+            ready = {"push_hinge_ready_error_mm": float(error * 1e3),
+                     "push_hinge_ready_door_deg": float(np.degrees(door_angle))}
     if not estimator.ready:
         return {key: float("nan") for key in HINGE_METRICS}
-    hinge = log["hinge"][:2]
     distance = np.linalg.norm(log["ee"][e, :2] - hinge, axis=1).mean()
     return {"push_hinge_fit_error_mm": float(np.linalg.norm(np.asarray(estimator.center) - hinge) * 1e3),
             "push_hinge_fit_radius_error_mm": float((estimator.radius - distance) * 1e3),
-            "push_hinge_fit_arc_deg": float(np.degrees(estimator.arc))}
+            "push_hinge_fit_arc_deg": float(np.degrees(estimator.arc)), **ready}
 
 
 def arm_sigma_min(q_arm, tool_length):
