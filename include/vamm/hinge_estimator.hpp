@@ -10,7 +10,8 @@
 // from the first sample, which keeps the sums well scaled. For points near the circle the algebraic
 // residual is 2 r times the geometric distance, so the fit is the geometric one to first order. On short
 // arcs noise biases it (a sagitta of r (1 - cos(arc / 2)), 10 mm at 20 degrees and r = 0.7 m, against
-// millimetres of path noise), hence the arc a fit must span before it is ready.
+// millimetres of path noise), hence the arc, the travel and the standard error that a fit needs before
+// it counts as ready.
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
@@ -110,7 +111,8 @@ class HingeEstimator {
   // The centre's standard error (m, both axes together): the least-squares covariance s^2 N^-1 of
   // (D, E, F), s^2 the residual variance, through centre = -(D, E) / 2. It treats the residual as
   // independent noise; a path that leaves the circle systematically (the handle moving on the door, not
-  // only with it) is off by more than it says. Infinite until four samples fit.
+  // only with it) is off by more than it says. Infinite until four samples fit. From the same sums as
+  // rms_distance, it shares its resolution: in float, about sqrt(epsilon) r = 0.2 mm at r = 0.7 m.
   Scalar center_error() const noexcept { return center_error_; }
   int samples() const noexcept { return samples_; }
   const Config& config() const noexcept { return config_; }
