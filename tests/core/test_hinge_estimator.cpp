@@ -41,7 +41,8 @@ TEST_CASE("points on a circle give its centre and radius, ready once they span m
     CHECK(estimator.radius() == Approx(radius).epsilon(1e-9));
     CHECK(estimator.arc() == Approx(swept).epsilon(1e-9));
     const double travel = 2.0 * radius * std::sin(swept / 2);  // the chord, 0.18 m at 15 degrees
-    CHECK(estimator.ready() == (swept >= 15.0 * kDegree && travel >= 0.05));
+    if (std::abs(swept - 15.0 * kDegree) > 1e-9)  // at the threshold itself rounding decides
+      CHECK(estimator.ready() == (swept >= 15.0 * kDegree && travel >= 0.05));
   }
   CHECK(estimator.rms_distance() < 1e-7);  // the residual from the sums: their rounding, sqrt(eps) r
   CHECK(estimator.center_error() < 1e-6);
