@@ -67,7 +67,6 @@ class HingeEstimator {
     rhs_.setZero();
     sum_b2_ = Scalar(0);
     samples_ = 0;
-    origin_.setZero();
     first_.setZero();
     last_.setZero();
     fitted_ = false;
@@ -83,9 +82,9 @@ class HingeEstimator {
     if (!validation_.valid()) return Status::InvalidConfiguration;
     if (!point.allFinite()) return Status::NonFiniteInput;
     const Vector2 p = point;
-    if (samples_ == 0) origin_ = first_ = p;
+    if (samples_ == 0) first_ = p;
     else if ((p - last_).norm() < config_.min_spacing) return Status::Ok;
-    accumulate(p - origin_);
+    accumulate(p - first_);  // coordinates from the first sample
     last_ = p;
     ++samples_;
     fit();
@@ -140,7 +139,7 @@ class HingeEstimator {
     const Vector2 center = Scalar(-0.5) * theta.template head<2>();
     const Scalar radius2 = center.squaredNorm() - theta(2);
     if (!theta.allFinite() || !(radius2 > Scalar(0))) return;
-    center_ = origin_ + center;
+    center_ = first_ + center;
     radius_ = std::sqrt(radius2);
     const Vector2 from = first_ - center_, to = last_ - center_;
     arc_ = std::abs(std::atan2(from.x() * to.y() - from.y() * to.x(), from.dot(to)));
@@ -178,7 +177,7 @@ class HingeEstimator {
   Vector3 rhs_;
   Scalar sum_b2_ = Scalar(0);
   int samples_ = 0;
-  Vector2 origin_, first_, last_, center_;
+  Vector2 first_, last_, center_;
   bool fitted_ = false;
   Scalar radius_ = Scalar(0), arc_ = Scalar(0), rms_distance_ = Scalar(0);
   Scalar center_error_ = std::numeric_limits<Scalar>::infinity();

@@ -231,9 +231,7 @@ def test_a_door_without_a_closer_needs_the_closers_torque_less_at_the_handle(tmp
 
     def tangential_and_closer(log):
         e = log["phase"][:, 0] == 5
-        radial = log["ee"][e, :2] - log["hinge"][:2]
-        distance = np.linalg.norm(radial, axis=1)
-        tangent = np.stack([-radial[:, 1], radial[:, 0]], axis=1) / distance[:, None]
+        _, tangent, distance = door.swing_axes(log, e)
         tangential = np.abs((log["true"][e, :2] * tangent).sum(axis=1))
         return tangential.mean(), ((4.0 + 3.0 * log["door"][e, 0]) / distance).mean()
 

@@ -59,12 +59,15 @@ def estimated_door_parameters(cfg):
     return p
 
 
-def _set_fields(target, overrides, what):
-    """target with the named fields of overrides (plain numbers) set; an unknown name raises ValueError."""
+def _set_fields(target, overrides, what, path=""):
+    """target with the fields that overrides names set, nested as target's own fields are (e.g.
+    {"rotational": {"b_min": 2.5}}); an unknown name raises ValueError naming it, after `what`."""
     for name, value in (overrides or {}).items():
         if name.startswith("_") or not hasattr(target, name) or callable(getattr(target, name)):
-            raise ValueError(f"{what}: {type(target).__name__} has no field '{name}'")
-        setattr(target, name, float(value))
+            raise ValueError(f"{what}: {type(target).__name__} has no field '{path}{name}'")
+        if isinstance(value, dict):
+            value = _set_fields(getattr(target, name), value, what, f"{path}{name}.")
+        setattr(target, name, value)
     return target
 
 
@@ -117,21 +120,7 @@ def law_parameters(law, overrides=None):
     {"rotational": {"b_min": 2.5}} for the variable law's eq. 16 floor on B_O, or {"gamma": 0.3}. Plain
     data rather than a parameters object, so that a spec carrying it pickles and runs on any Executor.
     An unknown field raises ValueError naming it."""
-    parameters = admittance_parameters(law)
-    _override(parameters, overrides or {}, law, "")
-    return parameters
-
-
-def _override(parameters, overrides, law, path):
-    for name, value in overrides.items():
-        if not hasattr(parameters, name):
-            raise ValueError(f"admittance override '{path}{name}': "
-                             f"the {law} law's parameters have no such field")
-        if isinstance(value, dict):
-            part = getattr(parameters, name)
-            _override(part, value, law, f"{path}{name}.")
-            value = part
-        setattr(parameters, name, value)
+    return _set_fields(admittance_parameters(law), overrides, f"admittance override of the {law} law")
 
 
 def prepare(spec):
@@ -409,6 +398,15 @@ def oscillation(signal, t, cutoff_hz):
     return float((high.max(axis=0) - high.min(axis=0)).max())
 
 
+def swing_axes(log, rows):
+    """The door's own horizontal axes at the tool point, for the log's rows: the unit radial direction from
+    the true hinge axis, the unit tangential one (the door's opening direction), and the distance."""
+    radial = log["ee"][rows, :2] - log["hinge"][:2]
+    distance = np.linalg.norm(radial, axis=1)
+    radial = radial / distance[:, None]
+    return radial, np.stack([-radial[:, 1], radial[:, 0]], axis=1), distance
+
+
 def push_decomposition(log):
     """Phase E in the door's own axes, to tell what the gains set from what the door sets:
     - the true force at its peak, split into tangential (the door's resistance: closer, damping,
@@ -420,9 +418,7 @@ def push_decomposition(log):
     if not e.any():
         return {key: float("nan") for key in PUSH_METRICS}
     force, torque = log["true"][e, :3], log["true"][e, 3:]
-    radial = log["ee"][e, :2] - log["hinge"][:2]
-    radial /= np.linalg.norm(radial, axis=1)[:, None]
-    tangential = np.stack([-radial[:, 1], radial[:, 0]], axis=1)
+    radial, tangential, _ = swing_axes(log, e)
     i = int(np.argmax(np.linalg.norm(force, axis=1)))
     axis = log["lever_axis"][e]  # unit vectors (Door.lever_axis)
     error = log["estimated"][e, 3:] - torque
@@ -458,7 +454,7 @@ def hinge_fit(log):
                      "push_hinge_ready_door_deg": float(np.degrees(door_angle))}
     if not estimator.ready:
         return {key: float("nan") for key in HINGE_METRICS}
-    distance = np.linalg.norm(log["ee"][e, :2] - hinge, axis=1).mean()
+    distance = swing_axes(log, e)[2].mean()
     return {"push_hinge_fit_error_mm": float(np.linalg.norm(np.asarray(estimator.center) - hinge) * 1e3),
             "push_hinge_fit_radius_error_mm": float((estimator.radius - distance) * 1e3),
             "push_hinge_fit_arc_deg": float(np.degrees(estimator.arc)), **ready}
