@@ -172,6 +172,8 @@ void bind_base_path(py::module_& m) {
       .value("START_BLOCKED", PlanStatus::StartBlocked)
       .value("GOAL_BLOCKED", PlanStatus::GoalBlocked)
       .value("NO_PATH", PlanStatus::NoPath)
+      .value("WRONG_PHASE", PlanStatus::WrongPhase)
+      .value("BUSY", PlanStatus::Busy)
       .def("__str__", [](PlanStatus s) { return to_string(s); })
       .def_property_readonly("ok", [](PlanStatus s) { return s == PlanStatus::Ok; });
 

@@ -45,6 +45,8 @@ enum class PlanStatus : std::uint8_t {
   StartBlocked,      // the start lies within an inflated obstacle
   GoalBlocked,       // the goal lies within an inflated obstacle
   NoPath,            // the inflated obstacles separate start and goal
+  WrongPhase,        // a re-plan asked for outside the phase it applies to
+  Busy,              // a re-plan asked for while the previous one is still blending in
 };
 
 constexpr const char* to_string(PlanStatus status) noexcept {
@@ -65,6 +67,10 @@ constexpr const char* to_string(PlanStatus status) noexcept {
       return "goal blocked";
     case PlanStatus::NoPath:
       return "no path";
+    case PlanStatus::WrongPhase:
+      return "wrong phase";
+    case PlanStatus::Busy:
+      return "busy";
   }
   return "unknown";
 }

@@ -132,6 +132,16 @@ class Door {
     return Pose<Scalar>{grasp_position(lever_angle, door_angle), grasp_orientation(lever_angle, door_angle)};
   }
 
+  // The lever axis point implied by a gripper frame that holds the bar: the pose less the lever's arm,
+  // which turns rigidly with the gripper, so lever_axis_point(theta) for grasp_pose(phi, theta) at any
+  // lever angle phi. Unlike the grasp point it lies on a circle about the hinge however the lever
+  // turns, which makes it the point to fit the hinge to (HingeEstimator) from the measured tool pose.
+  Vector3 lever_axis_point_held(const Pose<Scalar>& grasp) const noexcept {
+    const Vector3 arm_in_gripper =
+        grasp_orientation_closed_.conjugate() * (-parameters_.grasp_radius * panel_);
+    return grasp.position - grasp.orientation.normalized() * arm_in_gripper;
+  }
+
   // The twist [v; omega] (world axes) of the gripper frame held on the bar while the lever turns at
   // lever_rate and the door at door_rate: omega = theta' a + phi' b(theta), and each rotation moves the
   // grasp point about its own axis line (the hinge line, the lever line carried by the panel).
@@ -168,6 +178,34 @@ class Door {
   Vector3 lever_axis_;
   Quaternion grasp_orientation_closed_;
 };
+
+// The door re-anchored on a hinge found from its motion (HingeEstimator's centre, world x, y), with its
+// lever axis point observed at the door's closed angle (e.g. lever_axis_point_held of the measured tool
+// pose as the swing starts). The fit fixes the hinge's place and the lever's distance from it, which
+// give lever_axis_distance (the standoff kept) and the yaw of the closed panel; the observed point's
+// height gives lever_height above the estimate's hinge floor point. The panel's free edge keeps its
+// distance from the lever (a lock's backset is standard). The rest (side, standoff, the lever's own
+// geometry and angles) is the estimate's. The result can fail validation (a fitted radius within the
+// standoff, say): check it before building a Door from it.
+template <typename Scalar>
+DoorParameters<Scalar> door_about_hinge(const DoorParameters<Scalar>& estimate,
+                                        const Eigen::Matrix<Scalar, 2, 1>& hinge_xy,
+                                        const Vector3<Scalar>& closed_lever_axis_point) noexcept {
+  DoorParameters<Scalar> door = estimate;
+  const Eigen::Matrix<Scalar, 2, 1> radial = closed_lever_axis_point.template head<2>() - hinge_xy;
+  const Scalar standoff = estimate.handle_standoff;
+  const Scalar squared = radial.squaredNorm() - standoff * standoff;
+  // Where the lever point sits, lever_axis_distance u - standoff n with n = side (up x u), is the panel
+  // direction u turned by -side atan2(standoff, distance).
+  const Scalar distance = squared > Scalar(0) ? std::sqrt(squared) : Scalar(0);
+  const Scalar side = estimate.hinge_side == HingeSide::Left ? Scalar(1) : Scalar(-1);
+  door.hinge_position.template head<2>() = hinge_xy;
+  door.yaw = std::atan2(radial.y(), radial.x()) + side * std::atan2(standoff, distance);
+  door.panel_width = estimate.panel_width + (distance - estimate.lever_axis_distance);
+  door.lever_axis_distance = distance;
+  door.lever_height = closed_lever_axis_point.z() - estimate.hinge_position.z();
+  return door;
+}
 
 using DoorParametersd = DoorParameters<double>;
 using Doord = Door<double>;

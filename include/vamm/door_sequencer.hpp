@@ -19,6 +19,11 @@
 // due to the swing (the paper's base "planned to follow the EE's motion"). Every hand-over is at rest
 // except D -> E when the latch lets go early, where the lever keeps its own timing, so the reference
 // velocity is continuous throughout.
+//
+// In E the swing can be re-planned about a better door (replan_swing), e.g. one re-anchored on the
+// hinge fitted to the grasped handle's path (HingeEstimator, door_about_hinge): the reference is carried
+// from the old arc onto the new one by a minimum-jerk blend, so that it stays continuous in pose and
+// velocity, and the door angle keeps its timing.
 #include <cmath>
 #include <cstdint>
 
@@ -132,6 +137,8 @@ class DoorSequencer {
   DoorSequencer(const Door<Scalar>& planned_door, const Parameters& parameters = Parameters())
       : parameters_(parameters),
         trajectory_(planned_door, parameters.trajectory),
+        swing_(trajectory_),
+        replanned_(trajectory_),
         path_(parameters.base_path) {
     validation_ = validate();
     require(validation_);
@@ -178,6 +185,8 @@ class DoorSequencer {
     latch_seen_ = false;
     grasp_attempt_ = 1;
     reobserve_start_ = Scalar(0);
+    swing_ = trajectory_;
+    replanning_ = false;
     enter(avoid_end_ > Scalar(0) ? DoorPhase::Avoid : DoorPhase::Approach, Scalar(0));
     compute_references();
     return PlanStatus::Ok;
@@ -195,6 +204,27 @@ class DoorSequencer {
     compute_references();
     return Status::Ok;
   }
+
+  // E only: from now on the swing follows door (its arc for the same lever and door angles), reached
+  // from the present arc by a minimum-jerk blend over blend_duration. WrongPhase outside E, Busy while
+  // the previous re-plan still blends in; nothing changes then, nor on a bad door or duration.
+  PlanStatus replan_swing(const Door<Scalar>& door, Scalar blend_duration) noexcept {
+    if (!valid()) return PlanStatus::InvalidConfiguration;
+    if (!std::isfinite(blend_duration)) return PlanStatus::NonFiniteInput;
+    if (!(blend_duration > Scalar(0)) ||
+        !DoorTrajectory<Scalar>::validate(door, parameters_.trajectory).valid())
+      return PlanStatus::InvalidConfiguration;
+    if (phase_ != DoorPhase::Push) return PlanStatus::WrongPhase;
+    if (replanning_) return PlanStatus::Busy;
+    replanned_ = DoorTrajectory<Scalar>(door, parameters_.trajectory);
+    replan_start_ = time_;
+    replan_duration_ = blend_duration;
+    replanning_ = true;
+    return PlanStatus::Ok;
+  }
+  // Whether a re-plan is blending in, and the door the swing is (or, blending, will be) planned about.
+  bool replanning() const noexcept { return replanning_; }
+  const Door<Scalar>& swing_door() const noexcept { return replanning_ ? replanned_.door() : swing_.door(); }
 
   DoorPhase phase() const noexcept { return phase_; }
   Scalar time() const noexcept { return time_; }
@@ -366,26 +396,52 @@ class DoorSequencer {
     hold_base_at_goal();
   }
 
-  // C, D, E: the base waits at its goal; in E it follows a fraction of the end-effector's planar motion.
+  // D and E: the grasp frame on its arc, and the base's share of the swing (E only); the base waits
+  // at its goal otherwise.
   void arc_references() noexcept {
     const Scalar press_elapsed = time_ - press_start_;
     const bool swinging = phase_ == DoorPhase::Push || phase_ == DoorPhase::Done;
     const Scalar swing_elapsed = swinging ? time_ - swing_start_ : Scalar(-1);
-    trajectory_.door_arc(press_elapsed, swing_elapsed, ee_pose_, ee_twist_);
     lever_reference_ = trajectory_.lever_profile(press_elapsed).progress;
     door_reference_ = trajectory_.door_profile(swing_elapsed).progress;
+    Vector3 swung, swung_rate;
+    arc_on(swing_, press_elapsed, swing_elapsed, ee_pose_, ee_twist_, swung, swung_rate);
+    if (replanning_) blend_in_replan(press_elapsed, swing_elapsed, swung, swung_rate);
     hold_base_at_goal();
     if (!swinging) return;
-    // The base follows the door's swing of the grasp point, not the lever press that may still be
-    // finishing when E starts: that share is zero, at rest, at E's start, so the base starts smoothly.
-    const Door<Scalar>& planned = door();
-    const Vector3 swung = ee_pose_.position - planned.grasp_position(lever_reference_, Scalar(0));
-    const Scalar lever_rate = trajectory_.lever_profile(press_elapsed).rate;
-    const Twist<Scalar> swing_twist =
-        ee_twist_ - planned.grasp_twist(lever_reference_, Scalar(0), lever_rate, Scalar(0));
     const Scalar f = parameters_.base_follow_fraction;
     base_pose_.template head<2>() += f * swung.template head<2>();
-    base_rate_.template head<2>() = f * swing_twist.template head<2>();
+    base_rate_.template head<2>() = f * swung_rate.template head<2>();
+  }
+
+  // One trajectory's grasp frame and its swing share: the grasp point's displacement by the door's
+  // swing, not by the lever press that may still be finishing when E starts (that share is zero, at
+  // rest, at E's start, so the base starts smoothly).
+  void arc_on(const DoorTrajectory<Scalar>& arc, Scalar press_elapsed, Scalar swing_elapsed, Pose<Scalar>& pose,
+              Twist<Scalar>& twist, Vector3& swung, Vector3& swung_rate) const noexcept {
+    arc.door_arc(press_elapsed, swing_elapsed, pose, twist);
+    const detail::MinimumJerk<Scalar> lever = arc.lever_profile(press_elapsed);
+    swung = pose.position - arc.door().grasp_position(lever.progress, Scalar(0));
+    swung_rate = twist.template head<3>() -
+                 arc.door().grasp_twist(lever.progress, Scalar(0), lever.rate, Scalar(0)).template head<3>();
+  }
+
+  // The blend from the present swing onto the re-planned one (the EE reference and the base's share
+  // alike); once complete the re-planned swing is the swing.
+  void blend_in_replan(Scalar press_elapsed, Scalar swing_elapsed, Vector3& swung, Vector3& swung_rate) noexcept {
+    Pose<Scalar> to;
+    Twist<Scalar> to_twist;
+    Vector3 to_swung, to_swung_rate;
+    arc_on(replanned_, press_elapsed, swing_elapsed, to, to_twist, to_swung, to_swung_rate);
+    const detail::MinimumJerk<Scalar> s = detail::minimum_jerk(time_ - replan_start_, replan_duration_);
+    const Pose<Scalar> from = ee_pose_;
+    const Twist<Scalar> from_twist = ee_twist_;
+    blend_poses(from, from_twist, to, to_twist, s, ee_pose_, ee_twist_);
+    swung_rate += s.progress * (to_swung_rate - swung_rate) + s.rate * (to_swung - swung);
+    swung += s.progress * (to_swung - swung);
+    if (time_ - replan_start_ < replan_duration_) return;
+    swing_ = replanned_;
+    replanning_ = false;
   }
 
   void hold_base_at_goal() noexcept {
@@ -394,7 +450,9 @@ class DoorSequencer {
   }
 
   Parameters parameters_;
-  DoorTrajectory<Scalar> trajectory_;
+  DoorTrajectory<Scalar> trajectory_;  // the plan
+  DoorTrajectory<Scalar> swing_;       // the arcs D and E follow: the plan's, or a re-plan's once blended in
+  DoorTrajectory<Scalar> replanned_;   // the re-plan blending in (while replanning_)
   Path path_;
   Validation validation_;
 
@@ -413,6 +471,9 @@ class DoorSequencer {
   bool latch_seen_ = false;
   int grasp_attempt_ = 1;
   Scalar reobserve_start_ = Scalar(0);
+  bool replanning_ = false;
+  Scalar replan_start_ = Scalar(0);
+  Scalar replan_duration_ = Scalar(1);
 
   Pose<Scalar> ee_pose_;
   Twist<Scalar> ee_twist_ = Twist<Scalar>::Zero();

@@ -38,6 +38,25 @@ Status minimum_jerk_pose(const Pose<Scalar_>& from, const Pose<Scalar_>& to, Sca
   return Status::Ok;
 }
 
+// A moving pose carried from one reference (a) onto another (b) by a progress s(t) with rate s'(t) (a
+// minimum-jerk blend from 0 to 1): the position a + s (b - a), the orientation exp(s v) (x) q_a with v
+// the rotation vector of q_b (x) q_a^-1, and their rates. The linear rate is exact; the angular rate
+// omega_a + s' v + s (omega_b - omega_a) is right to first order in |v| (its error is O(|v|^2 |omega|),
+// and zero at s = 0 and s = 1): re-planned references differ by the small rotation of an estimate's
+// error, a hundredth of a radian, which makes the error 1e-4 of the rate.
+template <typename Scalar_>
+void blend_poses(const Pose<Scalar_>& a, const Twist<Scalar_>& a_twist, const Pose<Scalar_>& b,
+                 const Twist<Scalar_>& b_twist, const detail::MinimumJerk<Scalar_>& s, Pose<Scalar_>& pose,
+                 Twist<Scalar_>& twist) noexcept {
+  const Vector3<Scalar_> offset = b.position - a.position;
+  const Vector3<Scalar_> rotation = quat_log(error_quaternion(b.orientation, a.orientation));
+  pose.position = a.position + s.progress * offset;
+  pose.orientation = quat_mul(quat_exp((s.progress * rotation).eval()), a.orientation).normalized();
+  twist = a_twist + s.progress * (b_twist - a_twist);
+  twist.template head<3>() += s.rate * offset;
+  twist.template tail<3>() += s.rate * rotation;
+}
+
 template <typename Scalar_>
 struct DoorTrajectoryParameters {
   using Scalar = Scalar_;
@@ -76,13 +95,15 @@ class DoorTrajectory {
     require(validation_);
   }
 
-  Validation validate() const noexcept {
-    const Validation door = door_.validate();
-    if (!door.valid()) return door;
-    const Validation own = parameters_.validate();
+  Validation validate() const noexcept { return validate(door_, parameters_); }
+  // Whether a trajectory of these parameters about this door would be valid (without building it).
+  static Validation validate(const Door<Scalar>& door, const Parameters& parameters) noexcept {
+    const Validation own_door = door.validate();
+    if (!own_door.valid()) return own_door;
+    const Validation own = parameters.validate();
     if (!own.valid()) return own;
-    if (!(parameters_.swing_angle <= door_.parameters().opening_limit))
-      return Validation::failure("swing_angle", double(parameters_.swing_angle),
+    if (!(parameters.swing_angle <= door.parameters().opening_limit))
+      return Validation::failure("swing_angle", double(parameters.swing_angle),
                                  "exceeds the door's opening_limit");
     return Validation{};
   }

@@ -147,6 +147,65 @@ TEST_CASE("a door hinged on the right mirrors the left one", "[door]") {
   }
 }
 
+// A right-hinged door turned to face the robot from another side, as a second geometry.
+Parameters right_hinged() {
+  Parameters p;
+  p.hinge_position = Vec3(2.2, -0.7, 0.0);
+  p.yaw = kPi / 2;
+  p.hinge_side = vamm::HingeSide::Right;
+  return p;
+}
+
+TEST_CASE("the lever axis point held: the grasp pose less the lever's arm, at any lever and door angle",
+          "[door]") {
+  for (const Parameters& p : {Parameters(), right_hinged()}) {
+    const Door door(p);
+    for (const double phi : {0.0, 0.3, 0.785}) {
+      for (const double theta : {0.0, 0.4, 1.1}) {
+        const Vec3 held = door.lever_axis_point_held(door.grasp_pose(phi, theta));
+        CHECK((held - door.lever_axis_point(theta)).norm() < 1e-12);
+        // Independent of the lever: the point on the lever axis line, grasp_radius from the grasp point.
+        CHECK(distance_to_line(held, door.lever_axis_point(theta), door.lever_axis(theta)) < 1e-12);
+        CHECK((held - door.grasp_position(phi, theta)).norm() == Approx(p.grasp_radius).epsilon(1e-12));
+      }
+    }
+  }
+}
+
+TEST_CASE("a door re-anchored on its true hinge and lever point is the true door", "[door]") {
+  for (const Parameters& truth : {Parameters(), right_hinged()}) {
+    // The estimate: the hinge 3 cm off along the panel and 1 cm across, the lever 3 cm further out and
+    // 2 cm low, the panel 2 deg off.
+    Parameters estimate = truth;
+    estimate.hinge_position += Vec3(0.03, 0.01, 0.0);
+    estimate.lever_axis_distance += 0.03;
+    estimate.lever_height -= 0.02;
+    estimate.yaw += 2.0 * kPi / 180.0;
+    const Door true_door(truth);
+    const Parameters refit = vamm::door_about_hinge(estimate, Eigen::Vector2d(truth.hinge_position.head<2>()),
+                                                    true_door.lever_axis_point(0.0));
+    REQUIRE(refit.validate().valid());
+    CHECK(refit.yaw == Approx(truth.yaw).margin(1e-12));
+    CHECK(refit.lever_axis_distance == Approx(truth.lever_axis_distance).epsilon(1e-12));
+    CHECK(refit.lever_height == Approx(truth.lever_height).epsilon(1e-12));
+    // The latch edge keeps its distance from the lever (the estimate's 0.1 m).
+    CHECK(refit.panel_width - refit.lever_axis_distance ==
+          Approx(estimate.panel_width - estimate.lever_axis_distance).epsilon(1e-12));
+    const Door door(refit);
+    for (const double phi : {0.0, 0.785})
+      for (const double theta : {0.0, 0.7}) {
+        CHECK((door.grasp_position(phi, theta) - true_door.grasp_position(phi, theta)).norm() < 1e-12);
+        CHECK(angle_between(door.grasp_orientation(phi, theta), true_door.grasp_orientation(phi, theta)) < 1e-12);
+      }
+  }
+  // A lever point within the standoff of the hinge fits no panel: the result fails validation.
+  const Parameters estimate;
+  const Parameters none = vamm::door_about_hinge(
+      estimate, Eigen::Vector2d(estimate.hinge_position.head<2>()),
+      Vec3(estimate.hinge_position + Vec3(0.05, 0.0, 1.0)));
+  CHECK(std::string(none.validate().field) == "lever_axis_distance");
+}
+
 TEST_CASE("door parameters are validated with the offending field named", "[door]") {
   CHECK(Parameters().validate().valid());
   Parameters p;

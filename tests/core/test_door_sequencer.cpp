@@ -90,6 +90,31 @@ double release_time(double press_duration) {
   return lo * press_duration;
 }
 
+// Consecutive references: the largest change of the twists between cycles (a jump would be of the
+// order of the speeds, 0.01-0.3 m/s; smooth references change by acceleration times dt), and the largest
+// mismatch of the EE and base pose changes with the mean twist times dt (the trapezoidal rule, O(dt^3)).
+struct Continuity {
+  double jump = 0.0, mismatch = 0.0, base_mismatch = 0.0;
+};
+
+Continuity continuity(const std::vector<Sample>& log) {
+  Continuity worst;
+  for (std::size_t k = 1; k < log.size(); ++k) {
+    const Sample& a = log[k - 1];
+    const Sample& b = log[k];
+    worst.jump = std::max(worst.jump, (b.ee_twist - a.ee_twist).norm());
+    worst.jump = std::max(worst.jump, (b.base_rate - a.base_rate).norm());
+    Twist change;
+    change.head<3>() = (b.ee.position - a.ee.position) / kDt;
+    change.tail<3>() = vamm::quat_log(vamm::error_quaternion(b.ee.orientation, a.ee.orientation)) / kDt;
+    worst.mismatch = std::max(worst.mismatch, (change - 0.5 * (a.ee_twist + b.ee_twist)).norm());
+    const Vec3 base_change = (b.base - a.base) / kDt;
+    worst.base_mismatch =
+        std::max(worst.base_mismatch, (base_change - 0.5 * (a.base_rate + b.base_rate)).norm());
+  }
+  return worst;
+}
+
 }  // namespace
 
 TEST_CASE("door sequencer: phases A to E in order, on time and on events", "[door_sequencer]") {
@@ -133,28 +158,14 @@ TEST_CASE("door sequencer: references continuous, twists consistent with the pos
     REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
     const std::vector<Sample> log = run(sequencer, ideal_events, 120.0);
     REQUIRE(sequencer.phase() == Phase::Done);
-    double worst_jump = 0.0, worst_mismatch = 0.0, worst_base_mismatch = 0.0;
-    for (std::size_t k = 1; k < log.size(); ++k) {
-      const Sample& a = log[k - 1];
-      const Sample& b = log[k];
-      worst_jump = std::max(worst_jump, (b.ee_twist - a.ee_twist).norm());
-      worst_jump = std::max(worst_jump, (b.base_rate - a.base_rate).norm());
-      // Trapezoidal rule: the pose change over a cycle is the mean twist times dt, to O(dt^3).
-      Twist change;
-      change.head<3>() = (b.ee.position - a.ee.position) / kDt;
-      change.tail<3>() = vamm::quat_log(vamm::error_quaternion(b.ee.orientation, a.ee.orientation)) / kDt;
-      worst_mismatch = std::max(worst_mismatch, (change - 0.5 * (a.ee_twist + b.ee_twist)).norm());
-      const Vec3 base_change = (b.base - a.base) / kDt;
-      worst_base_mismatch =
-          std::max(worst_base_mismatch, (base_change - 0.5 * (a.base_rate + b.base_rate)).norm());
-      CHECK(b.base(2) == 0.0);
-      CHECK(b.base_rate(2) == 0.0);
+    for (const Sample& s : log) {
+      CHECK(s.base(2) == 0.0);
+      CHECK(s.base_rate(2) == 0.0);
     }
-    // A jump would be of the order of the speeds (0.01-0.3 m/s); smooth references change by
-    // acceleration times dt.
-    CHECK(worst_jump < 2e-3);
-    CHECK(worst_mismatch < 1e-5);
-    CHECK(worst_base_mismatch < 1e-5);
+    const Continuity worst = continuity(log);
+    CHECK(worst.jump < 2e-3);
+    CHECK(worst.mismatch < 1e-5);
+    CHECK(worst.base_mismatch < 1e-5);
     // The base keeps the margin from the obstacle all along (rectangle gap, computed here).
     const vamm::GroundBox<double> box = obstacle(y);
     const Vec2 half = sequencer.base_path().parameters().footprint_half_extents;
@@ -203,6 +214,81 @@ TEST_CASE("door sequencer: the references land on the planned door's poses", "[d
   CHECK((end.base.head<2>() - sequencer.base_goal() - 0.5 * swing_motion).norm() < 1e-9);
   CHECK(sequencer.door_reference() == Approx(swing));
   CHECK(sequencer.lever_reference() == Approx(kPi / 4));
+}
+
+TEST_CASE("door sequencer: a re-planned swing blends onto the new door's arc", "[door_sequencer]") {
+  // Planned about an estimate (hinge radius 3 cm long, handle 2 cm low, the panel 0.5 deg off), the swing
+  // is re-planned 2 s into E about the true door, blending over 1 s.
+  vamm::DoorParameters<double> estimate;
+  estimate.lever_axis_distance += 0.03;
+  estimate.lever_height -= 0.02;
+  estimate.yaw += 0.5 * kPi / 180.0;
+  const vamm::Door<double> truth;
+  Sequencer sequencer{vamm::Door<double>(estimate)};
+  REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  vamm::PlanStatus in_press = vamm::PlanStatus::Ok, replanned = vamm::PlanStatus::NoPath,
+                   again = vamm::PlanStatus::Ok;
+  double replan_time = -1.0;
+  // The re-plan runs inside run()'s heap-free cycles.
+  const auto events = [&](Sequencer& s) {
+    if (s.phase() == Phase::Press && in_press == vamm::PlanStatus::Ok) in_press = s.replan_swing(truth, 1.0);
+    if (s.phase() == Phase::Push && s.phase_time() >= 2.0 && replan_time < 0.0) {
+      replanned = s.replan_swing(truth, 1.0);
+      again = s.replan_swing(truth, 1.0);
+      replan_time = s.time();
+    }
+    return ideal_events(s);
+  };
+  const std::vector<Sample> log = run(sequencer, events, 120.0);
+  REQUIRE(sequencer.phase() == Phase::Done);
+  CHECK(in_press == vamm::PlanStatus::WrongPhase);
+  CHECK(replanned == vamm::PlanStatus::Ok);
+  CHECK(again == vamm::PlanStatus::Busy);
+  CHECK_FALSE(sequencer.replanning());
+  CHECK((sequencer.swing_door().hinge_position() - truth.hinge_position()).norm() == 0.0);
+  // Continuous through the blend; the orientation's rate is first order in the 0.5 deg between the arcs.
+  const Continuity worst = continuity(log);
+  CHECK(worst.jump < 2e-3);
+  CHECK(worst.mismatch < 1e-5);
+  CHECK(worst.base_mismatch < 1e-5);
+  // Before the re-plan the reference is on the estimate's arc, after the blend on the true door's, the
+  // base with its share of the true swing.
+  const vamm::Door<double> planned(estimate);
+  const double swing = sequencer.parameters().trajectory.swing_angle;
+  for (const Sample& s : log) {
+    if (s.phase != Phase::Push || s.t > replan_time) continue;
+    const double phi = sequencer.trajectory().lever_profile(s.t - first_time(log, Phase::Press)).progress;
+    const double theta = sequencer.trajectory().door_profile(s.t - first_time(log, Phase::Push)).progress;
+    CHECK((s.ee.position - planned.grasp_position(phi, theta)).norm() < 1e-9);
+  }
+  const Sample& end = log.back();
+  CHECK((end.ee.position - truth.grasp_position(kPi / 4, swing)).norm() < 1e-9);
+  CHECK(vamm::quat_log(vamm::error_quaternion(end.ee.orientation, truth.grasp_orientation(kPi / 4, swing)))
+            .norm() < 1e-9);
+  const Vec2 swing_motion = (truth.grasp_position(kPi / 4, swing) - truth.grasp_position(kPi / 4, 0)).head<2>();
+  CHECK((end.base.head<2>() - sequencer.base_goal() - 0.5 * swing_motion).norm() < 1e-9);
+}
+
+TEST_CASE("door sequencer: a bad re-plan changes nothing", "[door_sequencer]") {
+  Sequencer sequencer{vamm::Door<double>()};
+  REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  while (sequencer.phase() != Phase::Push) REQUIRE(sequencer.update(ideal_events(sequencer), kDt) == vamm::Status::Ok);
+  vamm::DoorParameters<double> narrow;
+  narrow.opening_limit = 0.5 * sequencer.parameters().trajectory.swing_angle;  // the swing would pass its stop
+  vamm::DoorParameters<double> moved;
+  moved.hinge_position.x() += 0.1;
+  const vamm::Door<double> other(moved);
+  CHECK(sequencer.replan_swing(vamm::Door<double>(narrow), 1.0) == vamm::PlanStatus::InvalidConfiguration);
+  CHECK(sequencer.replan_swing(other, 0.0) == vamm::PlanStatus::InvalidConfiguration);
+  CHECK(sequencer.replan_swing(other, std::nan("")) == vamm::PlanStatus::NonFiniteInput);
+  CHECK_FALSE(sequencer.replanning());
+  CHECK((sequencer.swing_door().hinge_position() - sequencer.door().hinge_position()).norm() == 0.0);
+  const Pose before = sequencer.ee_pose();
+  REQUIRE(sequencer.update(ideal_events(sequencer), kDt) == vamm::Status::Ok);
+  const double theta = sequencer.door_reference();
+  CHECK((sequencer.ee_pose().position - sequencer.door().grasp_position(sequencer.lever_reference(), theta))
+            .norm() < 1e-12);
+  CHECK((sequencer.ee_pose().position - before.position).norm() < 1e-3);
 }
 
 TEST_CASE("door sequencer: timeouts", "[door_sequencer]") {

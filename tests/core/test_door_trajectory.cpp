@@ -101,6 +101,50 @@ TEST_CASE("minimum-jerk pose: endpoints, twist by finite differences, shortest r
   CHECK(twist.norm() == 0.0);
 }
 
+TEST_CASE("pose blend: endpoints exact, twist by finite differences to second order in the rotation between",
+          "[door_trajectory]") {
+  // Two swings of the grasp frame, about doors whose hinges are 3 cm apart and whose panels differ by
+  // delta, blended over the swing's middle second.
+  for (const double delta : {0.0, 0.01, 0.03}) {
+    CAPTURE(delta);
+    vamm::DoorParameters<double> other;
+    other.hinge_position.x() += 0.03;
+    other.yaw += delta;
+    const vamm::Door<double> a_door, b_door(other);
+    const auto swing = [](const vamm::Door<double>& door, double t, Pose& pose, Twist& twist) {
+      const vamm::detail::MinimumJerk<double> theta = vamm::detail::minimum_jerk(t, 3.0);
+      pose = door.grasp_pose(0.7, 0.7 * theta.progress);
+      twist = door.grasp_twist(0.7, 0.7 * theta.progress, 0.0, 0.7 * theta.rate);
+    };
+    const auto sample = [&](double t, Pose& pose, Twist& twist) {
+      Pose a, b;
+      Twist a_twist, b_twist;
+      swing(a_door, t, a, a_twist);
+      swing(b_door, t, b, b_twist);
+      vamm::blend_poses(a, a_twist, b, b_twist, vamm::detail::minimum_jerk(t - 1.0, 1.0), pose, twist);
+      return vamm::Status::Ok;
+    };
+    Pose pose, a, b;
+    Twist twist, a_twist, b_twist;
+    sample(0.9, pose, twist);
+    swing(a_door, 0.9, a, a_twist);
+    CHECK((pose.position - a.position).norm() == 0.0);
+    CHECK(rotation_angle(pose.orientation, a.orientation) < 1e-12);
+    CHECK((twist - a_twist).norm() < 1e-15);
+    sample(2.1, pose, twist);
+    swing(b_door, 2.1, b, b_twist);
+    CHECK((pose.position - b.position).norm() < 1e-15);
+    CHECK(rotation_angle(pose.orientation, b.orientation) < 1e-12);
+    CHECK((twist - b_twist).norm() < 1e-15);
+    for (const double t : {1.1, 1.3, 1.5, 1.7, 1.9}) {
+      sample(t, pose, twist);
+      const Twist reference = finite_difference(sample, t);
+      CHECK((twist.head<3>() - reference.head<3>()).norm() < 1e-7);
+      CHECK((twist.tail<3>() - reference.tail<3>()).norm() < delta * delta * twist.tail<3>().norm() + 1e-7);
+    }
+  }
+}
+
 TEST_CASE("insertion: from the pre-grasp pose straight along the push direction onto the grasp",
           "[door_trajectory]") {
   const Trajectory trajectory{vamm::Door<double>()};
