@@ -21,8 +21,6 @@ using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 using Vec4 = Eigen::Vector4d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
-// The Python types hold up to 16 obstacles (C++ users pick their own capacity).
-constexpr int kPythonObstacles = 16;
 using PyBasePath = BasePath<double, kPythonObstacles>;
 using PyDoorSequencer = DoorSequencer<double, kPythonObstacles>;
 using PoseTwist = std::tuple<Vec3, Vec4, Vec6>;
@@ -74,6 +72,12 @@ void bind_door_model(py::module_& m) {
       .def("push_direction", &D::push_direction, py::arg("door_angle") = 0.0)
       .def("lever_axis", &D::lever_axis, py::arg("door_angle") = 0.0)
       .def("lever_axis_point", &D::lever_axis_point, py::arg("door_angle") = 0.0)
+      .def(
+          "lever_axis_point_held",
+          [](const D& d, const Vec3& p, const Vec4& q) -> Vec3 { return d.lever_axis_point_held(make_pose(p, q)); },
+          py::arg("grasp_position"), py::arg("grasp_orientation"),
+          "The lever axis point implied by a gripper frame holding the bar (position, wxyz): on a circle\n"
+          "about the hinge whatever the lever angle, the point to fit the hinge to.")
       .def("lever_past_release", &D::lever_past_release, py::arg("lever_angle"))
       .def("grasp_position", &D::grasp_position, py::arg("lever_angle"), py::arg("door_angle"))
       .def(
@@ -89,6 +93,16 @@ void bind_door_model(py::module_& m) {
           py::arg("lever_angle"), py::arg("door_angle"), "(position, quaternion wxyz)")
       .def("grasp_twist", &D::grasp_twist, py::arg("lever_angle"), py::arg("door_angle"),
            py::arg("lever_rate"), py::arg("door_rate"), "[v; omega] in world axes, (6,)");
+
+  m.def(
+      "door_about_hinge",
+      [](const P& estimate, const Vec2& hinge_xy, const Vec3& closed_lever_axis_point) {
+        return door_about_hinge(estimate, hinge_xy, closed_lever_axis_point);
+      },
+      py::arg("estimate"), py::arg("hinge_xy"), py::arg("closed_lever_axis_point"),
+      "The estimate re-anchored on a fitted hinge (world x, y) and its lever axis point observed at the\n"
+      "door's closed angle: hinge place, lever distance, panel yaw and lever height from them, the rest\n"
+      "the estimate's. DoorParameters; Door(...) of them raises ValueError naming the field on a bad fit.");
 }
 
 void bind_trajectory(py::module_& m) {
@@ -306,6 +320,12 @@ void bind_sequencer(py::module_& m) {
             return s.update(e, dt);
           },
           py::arg("dt"), py::arg("grasp_engaged") = false, py::arg("latch_released") = false)
+      .def("replan_swing", &S::replan_swing, py::arg("door"), py::arg("blend_duration"),
+           "E only: the swing follows this door's arc from now on, blended in by minimum jerk over\n"
+           "blend_duration [s]. PlanStatus: WRONG_PHASE outside E, BUSY while a re-plan blends in.")
+      .def_property_readonly("replanning", &S::replanning, "a re-plan of the swing is blending in")
+      .def_property_readonly("swing_door", &S::swing_door, py::return_value_policy::reference_internal,
+                             "the door the swing is (or, blending, will be) planned about")
       .def_property_readonly("phase", &S::phase)
       .def_property_readonly("time", &S::time)
       .def_property_readonly("phase_time", &S::phase_time)

@@ -45,6 +45,8 @@ py::dict result_to_dict(const DoorTrialResult& result) {
   d["max_door_angle"] = result.max_door_angle();
   d["min_clearance"] = result.min_clearance();
   d["success"] = result.success();
+  d["replanned"] = result.replanned;
+  d["replan_door_angle"] = result.replan_door_angle;
   return d;
 }
 
@@ -87,6 +89,9 @@ void bind_config(py::module_& sim) {
       .def_readwrite("duration_limit", &C::duration_limit, "s")
       .def_readwrite("success_door_angle", &C::success_door_angle, "rad")
       .def_readwrite("start", &C::start, "q at the start [x, y, theta, q1..q7]")
+      .def_readwrite("replan_swing", &C::replan_swing,
+                     "re-plan E's swing online about the hinge fitted to the held tool (vamm.SwingReplanner)")
+      .def_readwrite("replan", &C::replan, "vamm.SwingReplannerConfig of that re-plan")
       .def(
           "validate", [](const C& c) { vamm::sim::detail::require_door_trial(c.validate()); },
           "Raises ValueError naming the first bad field.");
@@ -116,7 +121,8 @@ void bind_door_trial(py::module_& m) {
       "One door trial (Sec. 4.3, phases A-E) all in C++: resets the simulation to config.start, runs\n"
       "until the sequencer ends it or duration_limit passes. Returns run_trial's log as numpy arrays\n"
       "plus phase (index in '-ABCDE'), planned_path, torque_offset, grasped_seen, grasp_attempts,\n"
-      "latch_released, final_phase, max_door_angle, min_clearance and success (Table 5's criteria).");
+      "latch_released, final_phase, max_door_angle, min_clearance, success (Table 5's criteria),\n"
+      "replanned and replan_door_angle (rad; NaN without a re-plan).");
 #else
   (void)m;
 #endif

@@ -8,4 +8,7 @@ namespace vamm::python {
 
 void bind_all(pybind11::module_& m);
 
+// The Python door types (BasePath, DoorSequencer) hold up to 16 obstacles; C++ users pick their own.
+constexpr int kPythonObstacles = 16;
+
 }  // namespace vamm::python

@@ -28,3 +28,4 @@
 #include "vamm/door_sequencer.hpp"
 #include "vamm/door_trajectory.hpp"
 #include "vamm/hinge_estimator.hpp"
+#include "vamm/swing_replanner.hpp"

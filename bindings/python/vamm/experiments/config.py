@@ -131,6 +131,13 @@ CONFIG = {
         # its torque sensing before it moves; false runs A and B's approach on the sensors' offsets.
         "tare_at_start": True,
         "success_door_angle_deg": 30.0,
+        # Beyond the paper, off by default (its arcs stay the plan's): re-planning the swing online. Through
+        # E the robot fits the hinge to the lever axis point its held tool implies (vamm.SwingReplanner:
+        # vamm.HingeEstimator on Door.lever_axis_point_held) and, once the fit is ready, re-plans the rest
+        # of the swing about the door re-anchored there (vamm.door_about_hinge), blended in by minimum jerk
+        # over replan_blend_s: 1 s carries a 1-2 cm correction at 2-4 cm/s at most.
+        "replan_swing": False,
+        "replan_blend_s": 1.0,
         # Oscillation of the force in D-E: peak-to-peak of the part above 2 Hz (paper: below 5 N, 0.2 N m).
         "oscillation_cutoff_hz": 2.0,
         # Overrides of each law's paper parameters (Sec. 4.3, Table 2) per law name, nested as

@@ -35,9 +35,12 @@ METRICS = ["peak_mb_error_mm", "rms_mb_error_mm", "peak_ee_force_n", "peak_ee_to
 PUSH_METRICS = ["push_force_tangential_n", "push_force_radial_n", "push_force_vertical_n",
                 "push_torque_lever_axis_nm", "push_torque_vertical_nm", "push_estimate_error_lever_axis_nm",
                 "push_estimate_error_vertical_nm", "push_lever_angle_rad"]
-# The hinge fitted to the grasp point's path over phase E (hinge_fit), against the true door.
+# The hinge fitted to the lever axis point's path over phase E (hinge_fit), against the true door; the
+# EE reference's distance from the true handle at the end of E; the door reference at the online re-plan
+# of the swing (door.replan_swing; NaN without).
 HINGE_METRICS = ["push_hinge_fit_error_mm", "push_hinge_fit_radius_error_mm", "push_hinge_fit_arc_deg",
-                 "push_hinge_ready_error_mm", "push_hinge_ready_door_deg"]
+                 "push_hinge_ready_error_mm", "push_hinge_ready_door_deg", "push_reference_gap_end_mm",
+                 "push_replan_door_deg"]
 
 
 def layout(cfg, index, rng):
@@ -168,6 +171,11 @@ def prepare(spec):
     parameters.base_follow_fraction = dc["base_follow_fraction"]
     parameters.grasp_attempts = dc["grasp_attempts"]
     sequencer = vamm.DoorSequencer(planned_door, parameters)
+    replanner = None
+    if dc["replan_swing"]:
+        replan = vamm.SwingReplannerConfig()
+        replan.blend_duration = dc["replan_blend_s"]
+        replanner = vamm.SwingReplanner(planned_door, replan)
     sequencer.add_obstacle(vamm.GroundBox(mapped_box, [size / 2.0, size / 2.0]))
     # The base stops where the EE keeps its initial planar offset from the base at the grasp, shifted
     # toward the hinge side by base_hinge_offset_m (config [door]), so that the arm reaching through the
@@ -186,7 +194,7 @@ def prepare(spec):
     offsets = [true_grasp + rng.normal(0.0, sigma, 3) - planned_grasp for _ in range(dc["grasp_attempts"])]
     return types.SimpleNamespace(
         sim=sim, wmm=wmm, controller=controller, true_door=true_door, planned_door=planned_door,
-        sequencer=sequencer, trajectory=trajectory, true_box=true_box, mapped_box=mapped_box, size=size,
+        sequencer=sequencer, replanner=replanner, trajectory=trajectory, true_box=true_box, mapped_box=mapped_box, size=size,
         offsets=offsets,
         approach_duration=sequencer.nominal_duration(vamm.DoorPhase.APPROACH))
 
@@ -233,7 +241,7 @@ def trial(spec):
     steps = int(round(dc["duration_limit_s"] / dt))
     names = [("t", 1), ("phase", 1), ("ee_ref", 3), ("ee", 3), ("base_ref", 3), ("base", 3), ("true", 6),
              ("estimated", 6), ("contact", 6), ("grasp", 6), ("door", 1), ("lever", 1), ("clearance", 1),
-             ("stiffness", 6), ("grasp_error", 2), ("lever_axis", 3)]
+             ("stiffness", 6), ("grasp_error", 2), ("lever_axis", 3), ("lever_point", 3)]
     log = {k: np.zeros((steps, n)) for k, n in names}
     log["q"] = np.zeros((steps, 10))  # joint positions, for the replayed video (video.py)
     letters = "-ABCDE"
@@ -254,6 +262,13 @@ def trial(spec):
         phase = sequencer.phase
         if phase == vamm.DoorPhase.APPROACH and approach_start is None:
             approach_start = sequencer.time
+        tool_position, tool_orientation = sim.tool_pose
+        if setup.replanner is not None:
+            # The plan's frame is the world less the sight of the handle the reference is carried by.
+            offset = setup.offsets[sequencer.grasp_attempt - 1]
+            replanned = setup.replanner.update(sequencer, np.asarray(tool_position) - offset, tool_orientation)
+            if not replanned.ok:
+                raise RuntimeError(f"door {spec['name']}: replanner {replanned}")
         ee_ref, twist = ee_reference(setup, approach_start)
         base_ref, base_rate = np.asarray(sequencer.base_pose), np.asarray(sequencer.base_rate)
         rows = dc["base_rows"]
@@ -287,6 +302,7 @@ def trial(spec):
         log["contact"][k], log["grasp"][k] = m.contact_wrench, m.grasp_wrench
         log["door"][k], log["lever"][k] = sim.door_angle, sim.lever_angle
         log["lever_axis"][k] = true_door.lever_axis(sim.door_angle)
+        log["lever_point"][k] = setup.planned_door.lever_axis_point_held(tool_position, tool_orientation)
         log["q"][k] = sim.q
         log["clearance"][k] = sim.base_obstacle_clearance
         log["grasp_error"][k] = sim.grasp_distance, sim.grasp_angle
@@ -305,6 +321,8 @@ def trial(spec):
     log["obstacle_size"] = np.array([size])
     log["torque_offset"] = torque_offset
     log["hinge"] = np.asarray(true_door.hinge_position)
+    log["replan_door"] = np.array([setup.replanner.replan_door_angle if setup.replanner is not None
+                                   and setup.replanner.replanned else np.nan])
     log["tool_length"] = np.array([sim.geometry.tool_length])
     result_metrics = metrics(log, cfg)
     finished = sequencer.phase == vamm.DoorPhase.DONE
@@ -436,28 +454,36 @@ def push_decomposition(log):
 
 def hinge_fit(log):
     """The hinge as a robot could find it from its own motion: vamm.HingeEstimator (least-squares circle)
-    over the tool point's horizontal path through phase E, while the grasped handle swings with the door.
-    At the end of E: its centre's distance from the true hinge axis and its radius less the tool point's
-    mean distance from that axis, in mm (the plan's radius is hinge_radius_error_m too long), and the arc
-    it spans. When it first became ready, as a robot re-planning the swing online would take it: the
-    centre's distance from the true axis, and the door's angle then. NaN where it never became ready."""
+    over phase E on the lever axis point the held tool implies (Door.lever_axis_point_held of the measured
+    tool pose; the grasp point itself spirals as the lever keeps turning). At the end of E: the centre's
+    distance from the true hinge axis, the radius less the point's mean distance from that axis, in mm,
+    and the arc it spans. When it first became ready, as the online re-plan (door.replan_swing) takes it:
+    the centre's distance from the true axis and the door's angle then. The EE reference's distance from
+    the true handle (the true door's grasp point at the measured lever and door angles) at the end of E,
+    in mm, and the door reference at the re-plan, in deg. NaN where it never became ready."""
     import vamm
 
     estimator = vamm.HingeEstimator()
     e = log["phase"][:, 0] == 5
     hinge, ready = log["hinge"][:2], {}
-    for point, door_angle in zip(log["ee"][e, :2], log["door"][e, 0]):
+    for point, door_angle in zip(log["lever_point"][e, :2], log["door"][e, 0]):
         estimator.add(point)
         if estimator.ready and not ready:
             error = np.linalg.norm(np.asarray(estimator.center) - hinge)
             ready = {"push_hinge_ready_error_mm": float(error * 1e3),
                      "push_hinge_ready_door_deg": float(np.degrees(door_angle))}
+    gap = {"push_reference_gap_end_mm": float("nan"),
+           "push_replan_door_deg": float(np.degrees(log["replan_door"][0]))}
+    if e.any():
+        last = np.flatnonzero(e)[-1]
+        handle = vamm.Door().grasp_position(log["lever"][last, 0], log["door"][last, 0])
+        gap["push_reference_gap_end_mm"] = float(np.linalg.norm(log["ee_ref"][last] - handle) * 1e3)
     if not estimator.ready:
-        return {key: float("nan") for key in HINGE_METRICS}
-    distance = swing_axes(log, e)[2].mean()
+        return {**{key: float("nan") for key in HINGE_METRICS}, **gap}
+    distance = np.linalg.norm(log["lever_point"][e, :2] - hinge, axis=1).mean()
     return {"push_hinge_fit_error_mm": float(np.linalg.norm(np.asarray(estimator.center) - hinge) * 1e3),
             "push_hinge_fit_radius_error_mm": float((estimator.radius - distance) * 1e3),
-            "push_hinge_fit_arc_deg": float(np.degrees(estimator.arc)), **ready}
+            "push_hinge_fit_arc_deg": float(np.degrees(estimator.arc)), **ready, **gap}
 
 
 def arm_sigma_min(q_arm, tool_length):

@@ -20,7 +20,9 @@
 // start pose, as a robot does before it moves: A and B's approach then run without the sensors' offsets,
 // which the orientation admittance would follow on the way to the handle (tenths of a newton-metre at the
 // tool as the arm reaches for it), and the arm's self-motion would carry it elsewhere. The pre-grasp tare
-// replaces it.
+// replaces it. With replan_swing the robot re-plans the swing online in E about the hinge fitted to
+// the lever axis point its held tool implies (SwingReplanner), from the tool pose less the sight's offset
+// (the plan's frame).
 //
 // DoorTrialReference is the reference function of the runner (run_trial's reference(t, sim)); it reads
 // the events (grasp engaged, latch released) from the scene. run_door_trial runs the runner's own cycle
@@ -48,6 +50,7 @@
 #include "vamm/sim/runner.hpp"
 #include "vamm/sim/scene.hpp"
 #include "vamm/sim/simulation.hpp"
+#include "vamm/swing_replanner.hpp"
 
 namespace vamm::sim {
 
@@ -78,6 +81,8 @@ struct DoorTrialConfig {
   bool tare_at_start = true;                       // also tare over the trial's first tare_duration
   double duration_limit = 45.0;                    // s; not finished by then counts as failed
   double success_door_angle = 0.5235987755982988;  // 30 deg
+  bool replan_swing = false;                       // re-plan E's swing about the fitted hinge
+  SwingReplannerConfig<double> replan;             // its fit and blend
   Coordinates start = Simulation::paper_q0();
 
   // The door experiment's defaults (bindings/python/vamm/experiments/config.py, section door):
@@ -134,7 +139,7 @@ struct DoorTrialConfig {
     if (!positive(success_door_angle) || !(success_door_angle <= planned_door.opening_limit))
       return Validation::failure("success_door_angle", success_door_angle, "must lie in (0, opening_limit]");
     if (!start.allFinite()) return Validation::failure("start", 0.0, "must be finite");
-    return Validation{};
+    return replan.validate();
   }
 
  private:
@@ -191,6 +196,7 @@ class DoorTrialReference {
                      double control_period)
       : config_(config),
         sequencer_(Door<double>(config.planned_door), config.sequencer),
+        replanner_(Door<double>(config.planned_door), config.replan),
         dt_(control_period),
         tare_samples_(static_cast<int>(std::lround(config.tare_duration / control_period))) {
     detail::require_door_trial(config.validate());
@@ -219,6 +225,11 @@ class DoorTrialReference {
     events.grasp_engaged = sim.grasped();
     events.latch_released = !sim.latched();
     status_ = sequencer_.update(events, dt_);
+    if (ok(status_) && config_.replan_swing) {
+      const Pose<double> tool = sim.tool_pose();
+      const Pose<double> in_plan{tool.position - perception_offset(sequencer_.grasp_attempt()), tool.orientation};
+      status_ = replanner_.update(sequencer_, in_plan);
+    }
     if (sequencer_.phase() == DoorPhase::Approach && !approach_started_) {
       approach_started_ = true;
       approach_start_ = sequencer_.time();
@@ -234,6 +245,7 @@ class DoorTrialReference {
   bool latch_release_seen() const noexcept { return released_; }
   const ArmVector& torque_offset() const noexcept { return offset_; }
   const Sequencer& sequencer() const noexcept { return sequencer_; }
+  const SwingReplanner<double>& replanner() const noexcept { return replanner_; }
 
  private:
   // The sight of the handle before grasp attempt a (1, 2, ...).
@@ -302,6 +314,7 @@ class DoorTrialReference {
 
   DoorTrialConfig config_;
   Sequencer sequencer_;
+  SwingReplanner<double> replanner_;
   double dt_;
   int tare_samples_;
   Tare start_tare_;
@@ -325,6 +338,8 @@ struct DoorTrialResult {
   int grasp_attempts = 0;  // closings of the gripper begun (1 without a miss)
   DoorPhase final_phase = DoorPhase::Idle;
   double success_door_angle = 0.0;
+  bool replanned = false;  // the swing was re-planned (replan_swing)
+  double replan_door_angle = std::numeric_limits<double>::quiet_NaN();  // the door reference then [rad]
 
   double duration() const { return log.time.empty() ? 0.0 : log.time.back() - log.time.front(); }
   double max_door_angle() const {
@@ -406,6 +421,8 @@ DoorTrialResult run_door_trial_with(Simulation& sim, const DoorTrialConfig& conf
   result.latch_released = reference.latch_release_seen();
   result.grasp_attempts = reference.sequencer().grasp_attempt();
   result.final_phase = reference.phase();
+  result.replanned = reference.replanner().replanned();
+  if (result.replanned) result.replan_door_angle = reference.replanner().replan_door_angle();
   return result;
 }
 

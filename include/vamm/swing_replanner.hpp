@@ -1,0 +1,117 @@
+#pragma once
+// Re-planning the door's swing online from the door's own motion. The swing of phase E is planned from
+// an estimated door (Sec. 4.3: the hinge is not visible from the handle), and the admittance absorbs
+// what the estimate gets wrong: with the hinge radius 3 cm long, the reference leaves the handle's true
+// arc by 2 cm over a 40 degree swing. Once the handle is held, its path tells where the hinge is.
+//
+// Each cycle of E the replanner takes the measured tool pose on the bar, turns it into the lever axis
+// point it implies (Door::lever_axis_point_held: a point on the panel, on a circle about the hinge
+// whatever the lever does, where the grasp point spirals as the lever keeps turning) and fits the circle
+// (HingeEstimator). The first cycle's point is the door's closed pose in the plan (the swing starts at
+// door angle 0). When the fit is ready, the estimate is re-anchored on the fitted hinge and that point
+// (door_about_hinge), and the sequencer's swing re-planned about it (DoorSequencer::replan_swing),
+// blended in over blend_duration. Once per task: later samples refine the fit by millimetres, against
+// the centimetres of the first correction.
+//
+// The tool pose is taken in the plan's frame: a caller that carries the sequencer's reference by an
+// offset (the handle as seen before grasping) passes the measured pose less that offset.
+#include <cmath>
+
+#include "vamm/base_path.hpp"
+#include "vamm/door.hpp"
+#include "vamm/door_sequencer.hpp"
+#include "vamm/error.hpp"
+#include "vamm/hinge_estimator.hpp"
+#include "vamm/pose.hpp"
+#include "vamm/status.hpp"
+
+namespace vamm {
+
+template <typename Scalar_>
+struct SwingReplannerConfig {
+  using Scalar = Scalar_;
+  HingeEstimatorConfig<Scalar> estimator;
+  // The re-plan's blend [s]: a correction of a centimetre or two over 1 s adds 2-4 cm/s to the
+  // reference at its fastest, a fifth of the swing's own speed.
+  Scalar blend_duration = Scalar(1.0);
+
+  Validation validate() const noexcept {
+    const Validation own_estimator = estimator.validate();
+    if (!own_estimator.valid()) return own_estimator;
+    if (!std::isfinite(blend_duration) || !(blend_duration > Scalar(0)))
+      return Validation::failure("blend_duration", double(blend_duration), "must be finite and > 0");
+    return Validation{};
+  }
+};
+
+template <typename Scalar_>
+class SwingReplanner {
+ public:
+  using Scalar = Scalar_;
+  using Config = SwingReplannerConfig<Scalar>;
+  using Vector3 = vamm::Vector3<Scalar>;
+
+  // estimate: the door the sequencer was planned from.
+  explicit SwingReplanner(const Door<Scalar>& estimate, const Config& config = Config())
+      : estimate_(estimate), config_(config), estimator_(config.estimator) {
+    validation_ = config_.validate();
+    require(validation_);
+  }
+
+  // One control cycle, after the sequencer's update: in E, the tool pose (plan frame) into the fit and,
+  // the fit ready, the re-plan. Outside E nothing happens. A non-finite pose changes nothing.
+  template <int MaxObstacles>
+  Status update(DoorSequencer<Scalar, MaxObstacles>& sequencer, const Pose<Scalar>& tool) noexcept {
+    if (!validation_.valid()) return Status::InvalidConfiguration;
+    if (sequencer.phase() != DoorPhase::Push || replanned_) return Status::Ok;
+    if (!tool.is_finite()) return Status::NonFiniteInput;
+    const Vector3 point = estimate_.lever_axis_point_held(tool);
+    if (estimator_.samples() == 0) closed_point_ = point;
+    const Status added = estimator_.add(point.template head<2>());
+    if (!ok(added) || !estimator_.ready()) return added;
+    replan(sequencer);
+    return Status::Ok;
+  }
+
+  // Whether the swing was re-planned, and the outcome of the latest attempt (Ok before any). A
+  // re-anchored door that fails validation (InvalidConfiguration) is tried again on the next cycle's fit.
+  bool replanned() const noexcept { return replanned_; }
+  PlanStatus replan_status() const noexcept { return replan_status_; }
+  // The sequencer's clock and door reference at the re-plan (zero before).
+  Scalar replan_time() const noexcept { return replan_time_; }
+  Scalar replan_door_angle() const noexcept { return replan_door_angle_; }
+  // The door re-planned about (the estimate until then), and the lever axis point as E started.
+  const DoorParameters<Scalar>& fitted_door() const noexcept { return fitted_; }
+  const Vector3& closed_lever_axis_point() const noexcept { return closed_point_; }
+  const HingeEstimator<Scalar>& estimator() const noexcept { return estimator_; }
+  const Config& config() const noexcept { return config_; }
+
+ private:
+  template <int MaxObstacles>
+  void replan(DoorSequencer<Scalar, MaxObstacles>& sequencer) noexcept {
+    const DoorParameters<Scalar> door = door_about_hinge(estimate_.parameters(), estimator_.center(), closed_point_);
+    if (!door.validate().valid()) {
+      replan_status_ = PlanStatus::InvalidConfiguration;
+      return;
+    }
+    replan_status_ = sequencer.replan_swing(Door<Scalar>(door), config_.blend_duration);
+    if (replan_status_ != PlanStatus::Ok) return;
+    replanned_ = true;
+    fitted_ = door;
+    replan_time_ = sequencer.time();
+    replan_door_angle_ = sequencer.door_reference();
+  }
+
+  Door<Scalar> estimate_;
+  Config config_;
+  Validation validation_;
+  HingeEstimator<Scalar> estimator_;
+  DoorParameters<Scalar> fitted_ = estimate_.parameters();
+  Vector3 closed_point_ = Vector3::Zero();
+  bool replanned_ = false;
+  PlanStatus replan_status_ = PlanStatus::Ok;
+  Scalar replan_time_ = Scalar(0);
+  Scalar replan_door_angle_ = Scalar(0);
+};
+
+}  // namespace vamm
