@@ -173,6 +173,66 @@ def test_sequencer_runs_phases_a_to_e_with_continuous_references():
     assert sequencer.update(float("nan")) == vamm.Status.INVALID_TIME_STEP
 
 
+def test_the_lever_axis_point_held_is_the_lever_axis_point_whatever_the_lever_angle():
+    door = vamm.Door()
+    for lever in (0.0, 0.4, math.pi / 4):
+        for angle in (0.0, 0.5):
+            position, orientation = door.grasp_pose(lever, angle)
+            np.testing.assert_allclose(door.lever_axis_point_held(position, orientation),
+                                       door.lever_axis_point(angle), atol=1e-12)
+
+
+def estimated_door():
+    """The door experiment's estimate (hinge radius 3 cm long, handle 2 cm low), the panel 1 deg off."""
+    estimate = vamm.DoorParameters()
+    estimate.lever_axis_distance += 0.03
+    estimate.lever_height -= 0.02
+    estimate.yaw += math.radians(1.0)
+    return estimate
+
+
+def test_a_door_re_anchored_on_its_true_hinge_is_the_true_door():
+    truth = vamm.Door()
+    refit = vamm.Door(vamm.door_about_hinge(estimated_door(), np.asarray(truth.hinge_position)[:2],
+                                            truth.lever_axis_point(0.0)))
+    for lever, angle in ((0.0, 0.0), (math.pi / 4, 0.7)):
+        np.testing.assert_allclose(refit.grasp_position(lever, angle), truth.grasp_position(lever, angle),
+                                   atol=1e-12)
+    # A lever point 5 cm from the hinge fits no panel: the door of it is refused, the field named.
+    bad = vamm.door_about_hinge(vamm.DoorParameters(), [2.2, 0.7], [2.25, 0.7, 1.0])
+    with pytest.raises(ValueError, match="lever_axis_distance"):
+        vamm.Door(bad)
+
+
+def test_the_swing_replanner_ends_the_swing_on_the_true_door():
+    """A robot holding the true door's handle as the door swings on the planned profile: the replanner
+    fits the hinge, re-plans once and the sequencer's reference ends on the true door's arc."""
+    truth, planned = vamm.Door(), vamm.Door(estimated_door())
+    sequencer = vamm.DoorSequencer(planned)
+    replanner = vamm.SwingReplanner(planned)
+    assert sequencer.plan([0.738, -0.025, 1.195], [math.sqrt(0.5), 0.0, math.sqrt(0.5), 0.0],
+                          [0.0, 0.0, 0.0]) == vamm.PlanStatus.OK
+    dt, statuses = 2e-3, set()
+    while not sequencer.finished and sequencer.time < 120.0:
+        engaged = sequencer.phase in (vamm.DoorPhase.GRASP, vamm.DoorPhase.PRESS, vamm.DoorPhase.PUSH)
+        assert sequencer.update(dt, engaged, truth.lever_past_release(sequencer.lever_reference)) == vamm.Status.OK
+        if sequencer.phase == vamm.DoorPhase.PRESS:
+            statuses.add(sequencer.replan_swing(truth, 1.0))
+        tool = truth.grasp_pose(sequencer.lever_reference, sequencer.door_reference)
+        assert replanner.update(sequencer, *tool) == vamm.Status.OK
+    assert statuses == {vamm.PlanStatus.WRONG_PHASE}
+    assert replanner.replanned and replanner.replan_status == vamm.PlanStatus.OK
+    assert math.radians(15.0) <= replanner.replan_door_angle < math.radians(16.0)
+    np.testing.assert_allclose(replanner.estimator.center, np.asarray(truth.hinge_position)[:2], atol=1e-9)
+    swing = sequencer.parameters.trajectory.swing_angle
+    np.testing.assert_allclose(sequencer.ee_position, truth.grasp_position(math.pi / 4, swing), atol=1e-9)
+    assert sequencer.swing_door.parameters.lever_axis_distance == pytest.approx(0.8)
+    with pytest.raises(ValueError, match="blend_duration"):
+        config = vamm.SwingReplannerConfig()
+        config.blend_duration = 0.0
+        vamm.SwingReplanner(planned, config)
+
+
 def test_sequencer_retries_a_missed_grasp_from_the_pregrasp_pose():
     door = vamm.Door()
     sequencer = vamm.DoorSequencer(door)

@@ -65,22 +65,29 @@ def cpp_config(cfg, index, seed, law):
     config.tare_at_start = dc["tare_at_start"]
     config.duration_limit = dc["duration_limit_s"]
     config.success_door_angle = np.radians(dc["success_door_angle_deg"])
+    config.replan_swing = dc["replan_swing"]
+    replan = config.replan
+    replan.blend_duration = dc["replan_blend_s"]
+    config.replan = replan
     scene = vsim.SceneSpec.door_opening()
     scene.obstacles = [vsim.BoxObstacle(x=true_box[0], y=true_box[1], yaw=0.0, length=size, width=size,
                                         height=dc["obstacle_height_m"])]
     return config, scene
 
 
-def as_door_log(result):
+def as_door_log(result, cfg):
     """The C++ log under door.py's keys, so that door.metrics() measures both trials the same way.
-    A C++ row holds the state after cycle k's step and cycle k's phase; a door.py row holds the state
-    cycle k decides on and its phase. The state after step k is what cycle k + 1 decides on, so each
-    C++ row takes the next cycle's phase, the last one none (index 0: the trial ended on that state):
-    phase-wise means then cover the same states in both."""
+    A C++ row holds the state after cycle k's step and cycle k's phase and reference; a door.py row holds
+    the state cycle k decides on, its phase and reference. The state after step k is what cycle k + 1
+    decides on, so each C++ row takes the next cycle's phase and reference, the last one none (phase 0:
+    the trial ended on that state): phase-wise means then cover the same states in both."""
     column = lambda a: np.asarray(a, dtype=float).reshape(-1, 1)  # noqa: E731
     true_door = vamm.Door()  # the harness's default door, the true one of both trials
+    planned = vamm.Door(door.estimated_door_parameters(cfg))
     phase = np.asarray(result["phase"], dtype=float)
     phase = np.append(phase[1:], 0.0)
+    reference = np.vstack([result["reference_pose"][1:], result["reference_pose"][-1:]])
+    held = lambda poses: np.array([planned.lever_axis_point_held(row[:3], row[3:]) for row in poses])  # noqa: E731
     return {"t": column(result["time"]), "phase": column(phase),
             "base_ref": result["base_reference"], "base": result["q"][:, :3],
             "true": result["true_wrench"], "estimated": result["estimated_wrench"],
@@ -88,7 +95,9 @@ def as_door_log(result):
             "ee": result["tool_pose"][:, :3], "lever": column(result["lever_angle"]),
             "lever_axis": np.array([np.ravel(true_door.lever_axis(a)) for a in np.ravel(result["door_angle"])]),
             "hinge": np.asarray(true_door.hinge_position), "q": result["q"],
-            "tool_length": np.array([result["tool_length"]])}
+            "tool_length": np.array([result["tool_length"]]), "ee_ref": reference[:, :3],
+            "lever_point": held(result["tool_pose"]), "ref_lever_point": held(reference),
+            "replan_door": np.array([result["replan_door_angle"]])}
 
 
 def both_trials(cfg, seed):
@@ -113,7 +122,11 @@ MISS_SEED = common.trial_seeds(10, "door", 16)[0]
 
 @pytest.fixture(scope="module")
 def retried_trials():
-    return both_trials(experiment_config.CONFIG, MISS_SEED)
+    """The trial that misses its first grasp, with the swing re-planned online (door.replan_swing), so
+    that both loops also re-plan alike, from the second sight of the handle."""
+    cfg = copy.deepcopy(experiment_config.CONFIG)
+    cfg["door"]["replan_swing"] = True
+    return both_trials(cfg, MISS_SEED)
 
 
 def phase_order(phases):
@@ -140,7 +153,7 @@ def test_the_cpp_trial_meets_the_success_criteria(trials):
 
 def test_cpp_and_python_door_trials_agree(trials):
     cfg, cpp, python = trials
-    cpp_metrics = door.metrics(as_door_log(cpp), cfg)
+    cpp_metrics = door.metrics(as_door_log(cpp, cfg), cfg)
     py_metrics = python["metrics"]
     assert python["success"] and cpp["success"]
     assert abs(cpp_metrics["door_angle_rad"] - py_metrics["door_angle_rad"]) < DOOR_ANGLE_TOLERANCE_RAD
@@ -187,12 +200,34 @@ def test_a_missed_grasp_is_retried_from_a_new_sight_of_the_handle(retried_trials
     assert distance[-1] < 0.01
     # The C++ trial, given the same sights, retries the same way and agrees with the Python one.
     assert cpp["success"] and phase_order(cpp["phase"]) == [1, 2, 3, 2, 3, 4, 5] and cpp["grasp_attempts"] == 2
-    cpp_metrics = door.metrics(as_door_log(cpp), cfg)
+    cpp_metrics = door.metrics(as_door_log(cpp, cfg), cfg)
     py_metrics = python["metrics"]
     assert abs(cpp_metrics["door_angle_rad"] - py_metrics["door_angle_rad"]) < DOOR_ANGLE_TOLERANCE_RAD
     assert cpp_metrics["peak_ee_force_n"] == pytest.approx(py_metrics["peak_ee_force_n"],
                                                            rel=PEAK_RELATIVE_TOLERANCE)
     assert abs(cpp_metrics["duration_s"] - py_metrics["duration_s"]) < DURATION_TOLERANCE_S
+    # Both re-planned the swing at the same cycle, and so end at the same reference.
+    assert cpp["replanned"] and np.isfinite(python["log"]["replan_door"][0])
+    assert cpp["replan_door_angle"] == pytest.approx(python["log"]["replan_door"][0], abs=1e-9)
+    key = "push_reference_radial_gap_end_mm"
+    assert cpp_metrics[key] == pytest.approx(py_metrics[key], abs=1e-3)
+
+
+def test_the_online_replan_puts_the_reference_on_the_held_point_path(trials, retried_trials):
+    """Re-planned about the hinge fitted to the lever axis point the held tool implies, the swing's
+    reference stays on the path that point really travels: at the end of E the lever axis point the
+    reference implies lies within 2 mm (radially, about the true hinge axis) of the one the tool implies.
+    Planned about the estimate, the gap there is the perception's and the grasp's millimetres plus the
+    plan's drift (3 cm of hinge radius: 5 mm outward at 40 deg), in either sense."""
+    _, _, planned = trials
+    _, _, replanned = retried_trials
+    assert not np.isfinite(planned["metrics"]["push_replan_door_deg"])
+    assert abs(replanned["metrics"]["push_reference_radial_gap_end_mm"]) < 2.0
+    # The fit on the lever axis point (no spiral from the turning lever) is ready at the estimator's
+    # 15 deg arc, closer to the true hinge than the 5 mm its readiness asks of the standard error.
+    assert 15.0 <= replanned["metrics"]["push_replan_door_deg"] < 20.0
+    assert replanned["metrics"]["push_hinge_ready_door_deg"] < 20.0
+    assert replanned["metrics"]["push_hinge_ready_error_mm"] < 5.0
 
 
 def test_with_a_single_grasp_attempt_the_miss_aborts_the_trial():

@@ -36,10 +36,10 @@ PUSH_METRICS = ["push_force_tangential_n", "push_force_radial_n", "push_force_ve
                 "push_torque_lever_axis_nm", "push_torque_vertical_nm", "push_estimate_error_lever_axis_nm",
                 "push_estimate_error_vertical_nm", "push_lever_angle_rad"]
 # The hinge fitted to the lever axis point's path over phase E (hinge_fit), against the true door; the
-# EE reference's distance from the true handle at the end of E; the door reference at the online re-plan
-# of the swing (door.replan_swing; NaN without).
+# EE reference off the held point's path at the end of E; the door reference at the online re-plan of
+# the swing (door.replan_swing; NaN without).
 HINGE_METRICS = ["push_hinge_fit_error_mm", "push_hinge_fit_radius_error_mm", "push_hinge_fit_arc_deg",
-                 "push_hinge_ready_error_mm", "push_hinge_ready_door_deg", "push_reference_gap_end_mm",
+                 "push_hinge_ready_error_mm", "push_hinge_ready_door_deg", "push_reference_radial_gap_end_mm",
                  "push_replan_door_deg"]
 
 
@@ -241,7 +241,8 @@ def trial(spec):
     steps = int(round(dc["duration_limit_s"] / dt))
     names = [("t", 1), ("phase", 1), ("ee_ref", 3), ("ee", 3), ("base_ref", 3), ("base", 3), ("true", 6),
              ("estimated", 6), ("contact", 6), ("grasp", 6), ("door", 1), ("lever", 1), ("clearance", 1),
-             ("stiffness", 6), ("grasp_error", 2), ("lever_axis", 3), ("lever_point", 3)]
+             ("stiffness", 6), ("grasp_error", 2), ("lever_axis", 3), ("lever_point", 3),
+             ("ref_lever_point", 3)]
     log = {k: np.zeros((steps, n)) for k, n in names}
     log["q"] = np.zeros((steps, 10))  # joint positions, for the replayed video (video.py)
     letters = "-ABCDE"
@@ -302,7 +303,10 @@ def trial(spec):
         log["contact"][k], log["grasp"][k] = m.contact_wrench, m.grasp_wrench
         log["door"][k], log["lever"][k] = sim.door_angle, sim.lever_angle
         log["lever_axis"][k] = true_door.lever_axis(sim.door_angle)
+        # The lever axis point the held tool implies, and the one the EE reference implies (the same
+        # lever arm): on circles about the hinge whatever the lever angle.
         log["lever_point"][k] = setup.planned_door.lever_axis_point_held(tool_position, tool_orientation)
+        log["ref_lever_point"][k] = setup.planned_door.lever_axis_point_held(ee_ref, sequencer.ee_orientation)
         log["q"][k] = sim.q
         log["clearance"][k] = sim.base_obstacle_clearance
         log["grasp_error"][k] = sim.grasp_distance, sim.grasp_angle
@@ -458,9 +462,10 @@ def hinge_fit(log):
     tool pose; the grasp point itself spirals as the lever keeps turning). At the end of E: the centre's
     distance from the true hinge axis, the radius less the point's mean distance from that axis, in mm,
     and the arc it spans. When it first became ready, as the online re-plan (door.replan_swing) takes it:
-    the centre's distance from the true axis and the door's angle then. The EE reference's distance from
-    the true handle (the true door's grasp point at the measured lever and door angles) at the end of E,
-    in mm, and the door reference at the re-plan, in deg. NaN where it never became ready."""
+    the centre's distance from the true axis and the door's angle then. How far the EE reference is off
+    the held point's path at the end of E: the radius about the true hinge axis of the lever axis point
+    the reference implies less the one the tool implies, in mm (+: outside), and the door reference at
+    the re-plan, in deg. NaN where it never became ready."""
     import vamm
 
     estimator = vamm.HingeEstimator()
@@ -472,12 +477,15 @@ def hinge_fit(log):
             error = np.linalg.norm(np.asarray(estimator.center) - hinge)
             ready = {"push_hinge_ready_error_mm": float(error * 1e3),
                      "push_hinge_ready_door_deg": float(np.degrees(door_angle))}
-    gap = {"push_reference_gap_end_mm": float("nan"),
+    gap = {"push_reference_radial_gap_end_mm": float("nan"),
            "push_replan_door_deg": float(np.degrees(log["replan_door"][0]))}
     if e.any():
+        # Radially, where the plan's geometry shows: along the path the door only lags or leads the
+        # reference; from the lever axis points, where the lever's own lag does not show.
         last = np.flatnonzero(e)[-1]
-        handle = vamm.Door().grasp_position(log["lever"][last, 0], log["door"][last, 0])
-        gap["push_reference_gap_end_mm"] = float(np.linalg.norm(log["ee_ref"][last] - handle) * 1e3)
+        radius = lambda points: np.linalg.norm(points[last, :2] - hinge)  # noqa: E731
+        gap["push_reference_radial_gap_end_mm"] = float(
+            (radius(log["ref_lever_point"]) - radius(log["lever_point"])) * 1e3)
     if not estimator.ready:
         return {**{key: float("nan") for key in HINGE_METRICS}, **gap}
     distance = np.linalg.norm(log["lever_point"][e, :2] - hinge, axis=1).mean()
