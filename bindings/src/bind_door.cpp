@@ -74,7 +74,9 @@ void bind_door_model(py::module_& m) {
       .def("lever_axis_point", &D::lever_axis_point, py::arg("door_angle") = 0.0)
       .def(
           "lever_axis_point_held",
-          [](const D& d, const Vec3& p, const Vec4& q) -> Vec3 { return d.lever_axis_point_held(make_pose(p, q)); },
+          [](const D& d, const Vec3& p, const Vec4& q) -> Vec3 {
+            return d.lever_axis_point_held(make_pose(p, q));
+          },
           py::arg("grasp_position"), py::arg("grasp_orientation"),
           "The lever axis point implied by a gripper frame holding the bar (position, wxyz): on a circle\n"
           "about the hinge whatever the lever angle, the point to fit the hinge to.")

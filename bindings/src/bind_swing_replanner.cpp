@@ -16,7 +16,8 @@ void bind_swing_replanner(py::module_& m) {
   py::class_<Config>(m, "SwingReplannerConfig", "The hinge fit's readiness and the re-plan's blend.")
       .def(py::init<>())
       .def_readwrite("estimator", &Config::estimator, "HingeEstimatorConfig of the fit")
-      .def_readwrite("blend_duration", &Config::blend_duration, "the re-plan's minimum-jerk blend [s]: 1 s");
+      .def_readwrite("blend_duration", &Config::blend_duration,
+                     "the re-plan's minimum-jerk blend [s]: 2 s, slow against the held tool's contact mode");
 
   py::class_<Replanner>(m, "SwingReplanner",
                         "Phase E's swing re-planned once, online, about the door re-anchored on the hinge\n"
@@ -26,7 +27,8 @@ void bind_swing_replanner(py::module_& m) {
            "estimate: the door the sequencer was planned from. ValueError names a bad field.")
       .def(
           "update",
-          [](Replanner& r, Sequencer& sequencer, const Eigen::Vector3d& position, const Eigen::Vector4d& wxyz) {
+          [](Replanner& r, Sequencer& sequencer, const Eigen::Vector3d& position,
+             const Eigen::Vector4d& wxyz) {
             return r.update(sequencer, Pose<double>{position, from_wxyz(wxyz)});
           },
           py::arg("sequencer"), py::arg("tool_position"), py::arg("tool_orientation"),

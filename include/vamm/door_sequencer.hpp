@@ -417,8 +417,8 @@ class DoorSequencer {
   // One trajectory's grasp frame and its swing share: the grasp point's displacement by the door's
   // swing, not by the lever press that may still be finishing when E starts (that share is zero, at
   // rest, at E's start, so the base starts smoothly).
-  void arc_on(const DoorTrajectory<Scalar>& arc, Scalar press_elapsed, Scalar swing_elapsed, Pose<Scalar>& pose,
-              Twist<Scalar>& twist, Vector3& swung, Vector3& swung_rate) const noexcept {
+  void arc_on(const DoorTrajectory<Scalar>& arc, Scalar press_elapsed, Scalar swing_elapsed,
+              Pose<Scalar>& pose, Twist<Scalar>& twist, Vector3& swung, Vector3& swung_rate) const noexcept {
     arc.door_arc(press_elapsed, swing_elapsed, pose, twist);
     const detail::MinimumJerk<Scalar> lever = arc.lever_profile(press_elapsed);
     swung = pose.position - arc.door().grasp_position(lever.progress, Scalar(0));
@@ -428,7 +428,8 @@ class DoorSequencer {
 
   // The blend from the present swing onto the re-planned one (the EE reference and the base's share
   // alike); once complete the re-planned swing is the swing.
-  void blend_in_replan(Scalar press_elapsed, Scalar swing_elapsed, Vector3& swung, Vector3& swung_rate) noexcept {
+  void blend_in_replan(Scalar press_elapsed, Scalar swing_elapsed, Vector3& swung,
+                       Vector3& swung_rate) noexcept {
     Pose<Scalar> to;
     Twist<Scalar> to_twist;
     Vector3 to_swung, to_swung_rate;

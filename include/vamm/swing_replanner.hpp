@@ -31,9 +31,11 @@ template <typename Scalar_>
 struct SwingReplannerConfig {
   using Scalar = Scalar_;
   HingeEstimatorConfig<Scalar> estimator;
-  // The re-plan's blend [s]: a correction of a centimetre or two over 1 s adds 2-4 cm/s to the
-  // reference at its fastest, a fifth of the swing's own speed.
-  Scalar blend_duration = Scalar(1.0);
+  // The re-plan's blend [s]. It must be slow against the held tool's contact mode: the admittance's
+  // mass against the stiff grasp, lightly damped, about 1 Hz with the paper's gains. In the door
+  // experiment (fixed law, seed 1, a 5 mm correction) a 0.5 s blend rang it to 2.8 N m of torque and 1 s
+  // to 0.87 N m, where 2 s and 4 s leave the trial's own 0.72 N m peak.
+  Scalar blend_duration = Scalar(2.0);
 
   Validation validate() const noexcept {
     const Validation own_estimator = estimator.validate();
@@ -89,7 +91,8 @@ class SwingReplanner {
  private:
   template <int MaxObstacles>
   void replan(DoorSequencer<Scalar, MaxObstacles>& sequencer) noexcept {
-    const DoorParameters<Scalar> door = door_about_hinge(estimate_.parameters(), estimator_.center(), closed_point_);
+    const DoorParameters<Scalar> door =
+        door_about_hinge(estimate_.parameters(), estimator_.center(), closed_point_);
     if (!door.validate().valid()) {
       replan_status_ = PlanStatus::InvalidConfiguration;
       return;

@@ -195,7 +195,8 @@ TEST_CASE("a door re-anchored on its true hinge and lever point is the true door
     for (const double phi : {0.0, 0.785})
       for (const double theta : {0.0, 0.7}) {
         CHECK((door.grasp_position(phi, theta) - true_door.grasp_position(phi, theta)).norm() < 1e-12);
-        CHECK(angle_between(door.grasp_orientation(phi, theta), true_door.grasp_orientation(phi, theta)) < 1e-12);
+        CHECK(angle_between(door.grasp_orientation(phi, theta), true_door.grasp_orientation(phi, theta)) <
+              1e-12);
       }
   }
   // A lever point within the standoff of the hinge fits no panel: the result fails validation.

@@ -265,16 +265,19 @@ TEST_CASE("door sequencer: a re-planned swing blends onto the new door's arc", "
   CHECK((end.ee.position - truth.grasp_position(kPi / 4, swing)).norm() < 1e-9);
   CHECK(vamm::quat_log(vamm::error_quaternion(end.ee.orientation, truth.grasp_orientation(kPi / 4, swing)))
             .norm() < 1e-9);
-  const Vec2 swing_motion = (truth.grasp_position(kPi / 4, swing) - truth.grasp_position(kPi / 4, 0)).head<2>();
+  const Vec2 swing_motion =
+      (truth.grasp_position(kPi / 4, swing) - truth.grasp_position(kPi / 4, 0)).head<2>();
   CHECK((end.base.head<2>() - sequencer.base_goal() - 0.5 * swing_motion).norm() < 1e-9);
 }
 
 TEST_CASE("door sequencer: a bad re-plan changes nothing", "[door_sequencer]") {
   Sequencer sequencer{vamm::Door<double>()};
   REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
-  while (sequencer.phase() != Phase::Push) REQUIRE(sequencer.update(ideal_events(sequencer), kDt) == vamm::Status::Ok);
+  while (sequencer.phase() != Phase::Push)
+    REQUIRE(sequencer.update(ideal_events(sequencer), kDt) == vamm::Status::Ok);
   vamm::DoorParameters<double> narrow;
-  narrow.opening_limit = 0.5 * sequencer.parameters().trajectory.swing_angle;  // the swing would pass its stop
+  // The swing would pass this door's stop.
+  narrow.opening_limit = 0.5 * sequencer.parameters().trajectory.swing_angle;
   vamm::DoorParameters<double> moved;
   moved.hinge_position.x() += 0.1;
   const vamm::Door<double> other(moved);

@@ -183,8 +183,8 @@ TEST_CASE("float swing replanner re-plans onto the true door", "[swing_replanner
     events.grasp_engaged = sequencer.phase() >= Phase::Grasp;
     events.latch_released = truth.lever_past_release(sequencer.lever_reference());
     REQUIRE(sequencer.update(events, 1e-3f) == vamm::Status::Ok);
-    REQUIRE(replanner.update(sequencer, truth.grasp_pose(sequencer.lever_reference(), sequencer.door_reference())) ==
-            vamm::Status::Ok);
+    const vamm::Pose<float> tool = truth.grasp_pose(sequencer.lever_reference(), sequencer.door_reference());
+    REQUIRE(replanner.update(sequencer, tool) == vamm::Status::Ok);
   }
   REQUIRE(replanner.replanned());
   const float swing = sequencer.parameters().trajectory.swing_angle;

@@ -125,11 +125,15 @@ def test_door_one_trial_per_scenario(tmp_path):
         for key in ("push_torque_lever_axis_nm", "push_torque_vertical_nm"):
             assert push[key] <= block["peak_ee_torque_nm"][0], (name, key)
         assert 0.0 < push["push_lever_angle_rad"] <= np.radians(45.0) + 0.01, name
-        # The hinge fitted to the tool's path over E is nearer the true one than the plan's: its radius
-        # is 3 cm too long (hinge_radius_error_m); the whole 40 degree swing is fitted.
+        # The hinge fitted over E to the lever axis point the tool implies is far nearer the true one than
+        # the plan's, whose radius is 3 cm too long (hinge_radius_error_m): the whole 40 degree swing is
+        # fitted, and the point is on a circle about the hinge whatever the lever does (0.1-0.5 mm off
+        # in the seed 1 run). It is ready once it spans the estimator's 15 degrees.
         assert block["push_hinge_fit_arc_deg"][0] > 35.0, name
-        assert block["push_hinge_fit_error_mm"][0] < 15.0, name
-        assert abs(block["push_hinge_fit_radius_error_mm"][0]) < 15.0, name
+        assert block["push_hinge_fit_error_mm"][0] < 3.0, name
+        assert abs(block["push_hinge_fit_radius_error_mm"][0]) < 3.0, name
+        assert 15.0 <= block["push_hinge_ready_door_deg"][0] < 17.0, name
+        assert block["push_hinge_ready_error_mm"][0] < 10.0, name
     # Reported, not asserted: the door swings wherever the tool pushes it, so the force of phases D-E is
     # mostly the door's own resistance (closer, damping, friction: about 10 N at the handle, the
     # tangential component) under either law; the stiffness sets only the radial and vertical mismatch

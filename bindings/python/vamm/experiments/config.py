@@ -135,9 +135,11 @@ CONFIG = {
         # E the robot fits the hinge to the lever axis point its held tool implies (vamm.SwingReplanner:
         # vamm.HingeEstimator on Door.lever_axis_point_held) and, once the fit is ready, re-plans the rest
         # of the swing about the door re-anchored there (vamm.door_about_hinge), blended in by minimum jerk
-        # over replan_blend_s: 1 s carries a 1-2 cm correction at 2-4 cm/s at most.
+        # over replan_blend_s. The blend must be slow against the held tool's contact mode (the admittance's
+        # mass against the stiff grasp, about 1 Hz): for the fixed law's scenario 1 trial 0 of seed 1, a
+        # 0.5 s blend rang it to a peak torque of 2.8 N m and 1 s to 0.87, where 2 and 4 s leave 0.72 N m.
         "replan_swing": False,
-        "replan_blend_s": 1.0,
+        "replan_blend_s": 2.0,
         # Oscillation of the force in D-E: peak-to-peak of the part above 2 Hz (paper: below 5 N, 0.2 N m).
         "oscillation_cutoff_hz": 2.0,
         # Overrides of each law's paper parameters (Sec. 4.3, Table 2) per law name, nested as

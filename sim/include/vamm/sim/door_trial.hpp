@@ -227,7 +227,8 @@ class DoorTrialReference {
     status_ = sequencer_.update(events, dt_);
     if (ok(status_) && config_.replan_swing) {
       const Pose<double> tool = sim.tool_pose();
-      const Pose<double> in_plan{tool.position - perception_offset(sequencer_.grasp_attempt()), tool.orientation};
+      const Pose<double> in_plan{tool.position - perception_offset(sequencer_.grasp_attempt()),
+                                 tool.orientation};
       status_ = replanner_.update(sequencer_, in_plan);
     }
     if (sequencer_.phase() == DoorPhase::Approach && !approach_started_) {
