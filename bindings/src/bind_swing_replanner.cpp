@@ -36,10 +36,8 @@ void bind_swing_replanner(py::module_& m) {
           "offset the caller adds to the sequencer's reference; quaternion wxyz). Status.")
       .def_property_readonly("replanned", &Replanner::replanned)
       .def_property_readonly("replan_status", &Replanner::replan_status, "PlanStatus of the latest attempt")
-      .def_property_readonly("replan_time", &Replanner::replan_time, "the sequencer's clock at the re-plan")
       .def_property_readonly("replan_door_angle", &Replanner::replan_door_angle,
-                             "the door reference at the re-plan [rad]")
-      .def_property_readonly("fitted_door", &Replanner::fitted_door, "DoorParameters re-planned about")
+                             "the door reference at the re-plan [rad]; the door: DoorSequencer.swing_door")
       .def_property_readonly("closed_lever_axis_point", &Replanner::closed_lever_axis_point,
                              "the lever axis point as E started (plan frame)")
       .def_property_readonly("estimator", &Replanner::estimator, py::return_value_policy::reference_internal)

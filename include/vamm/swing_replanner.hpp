@@ -79,11 +79,9 @@ class SwingReplanner {
   // re-anchored door that fails validation (InvalidConfiguration) is tried again on the next cycle's fit.
   bool replanned() const noexcept { return replanned_; }
   PlanStatus replan_status() const noexcept { return replan_status_; }
-  // The sequencer's clock and door reference at the re-plan (zero before).
-  Scalar replan_time() const noexcept { return replan_time_; }
+  // The sequencer's door reference at the re-plan (zero before; the door re-planned about is the
+  // sequencer's swing_door()), and the lever axis point as E started.
   Scalar replan_door_angle() const noexcept { return replan_door_angle_; }
-  // The door re-planned about (the estimate until then), and the lever axis point as E started.
-  const DoorParameters<Scalar>& fitted_door() const noexcept { return fitted_; }
   const Vector3& closed_lever_axis_point() const noexcept { return closed_point_; }
   const HingeEstimator<Scalar>& estimator() const noexcept { return estimator_; }
   const Config& config() const noexcept { return config_; }
@@ -100,8 +98,6 @@ class SwingReplanner {
     replan_status_ = sequencer.replan_swing(Door<Scalar>(door), config_.blend_duration);
     if (replan_status_ != PlanStatus::Ok) return;
     replanned_ = true;
-    fitted_ = door;
-    replan_time_ = sequencer.time();
     replan_door_angle_ = sequencer.door_reference();
   }
 
@@ -109,11 +105,9 @@ class SwingReplanner {
   Config config_;
   Validation validation_;
   HingeEstimator<Scalar> estimator_;
-  DoorParameters<Scalar> fitted_ = estimate_.parameters();
   Vector3 closed_point_ = Vector3::Zero();
   bool replanned_ = false;
   PlanStatus replan_status_ = PlanStatus::Ok;
-  Scalar replan_time_ = Scalar(0);
   Scalar replan_door_angle_ = Scalar(0);
 };
 

@@ -35,12 +35,12 @@ METRICS = ["peak_mb_error_mm", "rms_mb_error_mm", "peak_ee_force_n", "peak_ee_to
 PUSH_METRICS = ["push_force_tangential_n", "push_force_radial_n", "push_force_vertical_n",
                 "push_torque_lever_axis_nm", "push_torque_vertical_nm", "push_estimate_error_lever_axis_nm",
                 "push_estimate_error_vertical_nm", "push_lever_angle_rad"]
-# The hinge fitted to the lever axis point's path over phase E (hinge_fit), against the true door; the
-# EE reference off the held point's path at the end of E; the door reference at the online re-plan of
-# the swing (door.replan_swing; NaN without).
+# The hinge fitted to the lever axis point's path over phase E (hinge_fit), against the true door.
 HINGE_METRICS = ["push_hinge_fit_error_mm", "push_hinge_fit_radius_error_mm", "push_hinge_fit_arc_deg",
-                 "push_hinge_ready_error_mm", "push_hinge_ready_door_deg", "push_reference_radial_gap_end_mm",
-                 "push_replan_door_deg"]
+                 "push_hinge_ready_error_mm", "push_hinge_ready_door_deg"]
+# The EE reference off the held point's path at the end of E, and the door reference at the online
+# re-plan of the swing (door.replan_swing; NaN without): reference_gap.
+REPLAN_METRICS = ["push_reference_radial_gap_end_mm", "push_replan_door_deg"]
 
 
 def layout(cfg, index, rng):
@@ -194,8 +194,8 @@ def prepare(spec):
     offsets = [true_grasp + rng.normal(0.0, sigma, 3) - planned_grasp for _ in range(dc["grasp_attempts"])]
     return types.SimpleNamespace(
         sim=sim, wmm=wmm, controller=controller, true_door=true_door, planned_door=planned_door,
-        sequencer=sequencer, replanner=replanner, trajectory=trajectory, true_box=true_box, mapped_box=mapped_box, size=size,
-        offsets=offsets,
+        sequencer=sequencer, replanner=replanner, trajectory=trajectory, true_box=true_box,
+        mapped_box=mapped_box, size=size, offsets=offsets,
         approach_duration=sequencer.nominal_duration(vamm.DoorPhase.APPROACH))
 
 
@@ -267,9 +267,10 @@ def trial(spec):
         if setup.replanner is not None:
             # The plan's frame is the world less the sight of the handle the reference is carried by.
             offset = setup.offsets[sequencer.grasp_attempt - 1]
-            replanned = setup.replanner.update(sequencer, np.asarray(tool_position) - offset, tool_orientation)
-            if not replanned.ok:
-                raise RuntimeError(f"door {spec['name']}: replanner {replanned}")
+            in_plan = np.asarray(tool_position) - offset
+            replan_status = setup.replanner.update(sequencer, in_plan, tool_orientation)
+            if not replan_status.ok:
+                raise RuntimeError(f"door {spec['name']}: replanner {replan_status}")
         ee_ref, twist = ee_reference(setup, approach_start)
         base_ref, base_rate = np.asarray(sequencer.base_pose), np.asarray(sequencer.base_rate)
         rows = dc["base_rows"]
@@ -462,10 +463,8 @@ def hinge_fit(log):
     tool pose; the grasp point itself spirals as the lever keeps turning). At the end of E: the centre's
     distance from the true hinge axis, the radius less the point's mean distance from that axis, in mm,
     and the arc it spans. When it first became ready, as the online re-plan (door.replan_swing) takes it:
-    the centre's distance from the true axis and the door's angle then. How far the EE reference is off
-    the held point's path at the end of E: the radius about the true hinge axis of the lever axis point
-    the reference implies less the one the tool implies, in mm (+: outside), and the door reference at
-    the re-plan, in deg. NaN where it never became ready."""
+    the centre's distance from the true axis and the door's angle then. NaN where it never became
+    ready."""
     import vamm
 
     estimator = vamm.HingeEstimator()
@@ -477,21 +476,27 @@ def hinge_fit(log):
             error = np.linalg.norm(np.asarray(estimator.center) - hinge)
             ready = {"push_hinge_ready_error_mm": float(error * 1e3),
                      "push_hinge_ready_door_deg": float(np.degrees(door_angle))}
-    gap = {"push_reference_radial_gap_end_mm": float("nan"),
-           "push_replan_door_deg": float(np.degrees(log["replan_door"][0]))}
-    if e.any():
-        # Radially, where the plan's geometry shows: along the path the door only lags or leads the
-        # reference; from the lever axis points, where the lever's own lag does not show.
-        last = np.flatnonzero(e)[-1]
-        radius = lambda points: np.linalg.norm(points[last, :2] - hinge)  # noqa: E731
-        gap["push_reference_radial_gap_end_mm"] = float(
-            (radius(log["ref_lever_point"]) - radius(log["lever_point"])) * 1e3)
     if not estimator.ready:
-        return {**{key: float("nan") for key in HINGE_METRICS}, **gap}
+        return {key: float("nan") for key in HINGE_METRICS}
     distance = np.linalg.norm(log["lever_point"][e, :2] - hinge, axis=1).mean()
     return {"push_hinge_fit_error_mm": float(np.linalg.norm(np.asarray(estimator.center) - hinge) * 1e3),
             "push_hinge_fit_radius_error_mm": float((estimator.radius - distance) * 1e3),
-            "push_hinge_fit_arc_deg": float(np.degrees(estimator.arc)), **ready, **gap}
+            "push_hinge_fit_arc_deg": float(np.degrees(estimator.arc)), **ready}
+
+
+def reference_gap(log):
+    """How far the EE reference is off the held point's path at the end of E: the radius about the true
+    hinge axis of the lever axis point the reference implies less the one the tool implies, in mm
+    (+: outside), radially, where the plan's geometry shows (along the path the door only lags or leads
+    the reference), from the lever axis points, where the lever's own lag does not show. And the door
+    reference at the online re-plan, in deg. NaN where there is no E, or no re-plan."""
+    e = np.flatnonzero(log["phase"][:, 0] == 5)
+    gap = float("nan")
+    if len(e):
+        radius = lambda points: np.linalg.norm(points[e[-1], :2] - log["hinge"][:2])  # noqa: E731
+        gap = float((radius(log["ref_lever_point"]) - radius(log["lever_point"])) * 1e3)
+    return {"push_reference_radial_gap_end_mm": gap,
+            "push_replan_door_deg": float(np.degrees(log["replan_door"][0]))}
 
 
 def arm_sigma_min(q_arm, tool_length):
@@ -536,6 +541,7 @@ def metrics(log, cfg):
         "base_travel_m": (log["base"][:, :2].max(axis=0) - log["base"][:, :2].min(axis=0)).tolist(),
         **push_decomposition(log),
         **hinge_fit(log),
+        **reference_gap(log),
     }
 
 
@@ -556,7 +562,7 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
         block = {"success_rate": float(np.mean([r["success"] for r in mine])), "law": law,
                  "successes": int(sum(r["success"] for r in mine)), "trials": len(mine),
                  "regrasped": int(sum(r["metrics"]["grasp_attempts"] > 1 for r in mine))}
-        for key in METRICS + PUSH_METRICS + HINGE_METRICS:
+        for key in METRICS + PUSH_METRICS + HINGE_METRICS + REPLAN_METRICS:
             block[key] = common.mean_std([r["metrics"][key] for r in mine])
         block["base_travel_m"] = np.mean([r["metrics"]["base_travel_m"] for r in mine], axis=0).tolist()
         failure_keys = ("grasped", "latch_released", "finished", "final_phase", "grasp_attempts")
@@ -725,7 +731,7 @@ def table(summary):
                         ("peak_ee_torque_nm", 2), ("min_obstacle_clearance_m", 3), ("door_angle_rad", 3),
                         ("min_arm_sigma_de", 3),
                         ("oscillation_force_pp_n", 2), ("oscillation_torque_pp_nm", 3),
-                        *((key, 2) for key in PUSH_METRICS + HINGE_METRICS)):
+                        *((key, 2) for key in PUSH_METRICS + HINGE_METRICS + REPLAN_METRICS)):
         cells = []
         for name, _, _ in SCENARIOS:
             cell = common.fmt(summary[name][key], digits)
