@@ -1,7 +1,8 @@
 // The full 1 kHz cycle on the Gen3 mecanum WMM (10 coordinates, 11 inputs): kinematics and Jacobian,
 // the variable 6-DoF admittance (eq. 10-17, 22), the PD task velocities (eq. 9) and eq. 6 with
 // adaptive damping on both levels and velocity limits. Compare with BM_KdlPinvNso/wmm, which does
-// less (one pseudo-inverse and a joint-centring null-space task) on the same robot.
+// less (one pseudo-inverse and a joint-centring null-space task) on the same robot. /wmm_conditioned adds
+// the arm-conditioning level (ArmConditioning: the log-manipulability gradient, projected by N_2).
 #include "bench_support.hpp"
 #include "fixture.hpp"
 #include "vamm/controller.hpp"
@@ -10,12 +11,13 @@ namespace {
 
 using Controller = vamm::Controller<vamm::bench::Wmm, vamm::VariableGains<double>, 2>;
 
-void BM_ControllerStep_wmm(benchmark::State& state) {
+void run_controller_step(benchmark::State& state, double conditioning_gain) {
   vamm::bench::Wmm wmm = vamm::bench::make_wmm();
   Eigen::Matrix<double, vamm::bench::kWmmCoordinates, 1> q = vamm::bench::wmm_test_configuration();
   if (!vamm::ok(wmm.update(q))) return state.SkipWithError("update failed");
   Controller::Config config;
   config.admittance = vamm::paper_variable_parameters<double>();
+  config.arm_conditioning.gain = conditioning_gain;
   Controller controller(wmm, config);
 
   // The EE reference a little ahead of the tool and turned by a few degrees, moving; a door push.
@@ -44,6 +46,10 @@ void BM_ControllerStep_wmm(benchmark::State& state) {
   if (!vamm::ok(status)) state.SkipWithError(vamm::to_string(status));
 }
 
+void BM_ControllerStep_wmm(benchmark::State& state) { run_controller_step(state, 0.0); }
+void BM_ControllerStep_conditioned(benchmark::State& state) { run_controller_step(state, 2.0); }
+
 }  // namespace
 
 BENCHMARK(BM_ControllerStep_wmm)->Name("BM_ControllerStep/wmm");
+BENCHMARK(BM_ControllerStep_conditioned)->Name("BM_ControllerStep/wmm_conditioned");

@@ -8,6 +8,7 @@
 #include "fixture.hpp"
 #include "kdl_peer.hpp"
 #include "vamm/gen3.hpp"
+#include "vamm/manipulability.hpp"
 #include "vamm/quaternion.hpp"
 
 namespace {
@@ -40,6 +41,26 @@ void BM_ChainJacobian_gen3(benchmark::State& state) {
   }
   probe.report(state, Role::Ours);
   if (!vamm::ok(chain.update(q))) state.SkipWithError("Chain::update failed");
+}
+
+// The damped log-manipulability and its closed-form gradient (manipulability.hpp) from the Gen3's J.
+void BM_LogManipulabilityGradient_gen3(benchmark::State& state) {
+  auto chain = vamm::gen3_chain<double>();
+  if (!vamm::ok(chain.update(vamm::bench::gen3_test_configuration())))
+    return state.SkipWithError("Chain::update failed");
+  Eigen::Matrix<double, 6, 7> jacobian = chain.jacobian();
+  Eigen::Matrix<double, 7, 1> gradient;
+  double value = 0.0;
+  vamm::Status status = vamm::Status::Ok;
+  const AllocationProbe probe;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(jacobian);
+    status = vamm::log_manipulability(jacobian, 0.02, value, gradient);
+    benchmark::DoNotOptimize(value);
+    benchmark::DoNotOptimize(gradient.data());
+  }
+  probe.report(state, Role::Ours);
+  if (!vamm::ok(status)) state.SkipWithError(vamm::to_string(status));
 }
 
 // The kinematics part of the controller cycle: the arm, the base and J = [J_qb G, J_m] (eq. 1).
@@ -95,5 +116,6 @@ const bool registered = vamm::bench::add_cross_check("gen3 Jacobian: vamm vs KDL
 
 BENCHMARK(BM_QuatError);
 BENCHMARK(BM_ChainJacobian_gen3)->Name("BM_ChainJacobian/gen3");
+BENCHMARK(BM_LogManipulabilityGradient_gen3)->Name("BM_LogManipulabilityGradient/gen3");
 BENCHMARK(BM_WmmKinematics_wmm)->Name("BM_WmmKinematics/wmm");
 BENCHMARK(BM_KdlJacobian_gen3)->Name("BM_KdlJacobian/gen3");

@@ -29,6 +29,7 @@ using Gain = std::variant<double, Eigen::VectorXd>;
 // None selects the library's default damping (vamm.AdaptiveDamping is registered after this file's
 // bindings, so it cannot be a default argument object here).
 using OptionalDamping = std::optional<AdaptiveDamping<double>>;
+using OptionalConditioning = std::optional<ArmConditioning<double>>;
 
 // One cycle's report with dynamic sizes, whatever the base-task rows.
 struct PyControllerReport {
@@ -42,6 +43,8 @@ struct PyControllerReport {
   AdmittanceGains<double> admittance_gains;
   LevelReport<double> ee;
   LevelReport<double> base;
+  LevelReport<double> secondary;
+  double arm_log_manipulability = 0.0;
   bool velocity_limited = false;
 };
 
@@ -93,6 +96,8 @@ class ControllerAdapter final : public AnyController {
     out.admittance_gains = r.admittance_gains;
     out.ee = r.resolution.ee;
     out.base = r.resolution.base;
+    out.secondary = r.resolution.secondary;
+    out.arm_log_manipulability = r.arm_log_manipulability;
     out.velocity_limited = r.resolution.velocity_limited;
     return out;
   }
@@ -138,7 +143,8 @@ std::unique_ptr<AnyController> make_with_rows(const Model_& model,
                                               const typename Law_::Parameters& admittance,
                                               const std::vector<int>& rows, const Gain& ee_gain,
                                               const Gain& base_gain, const OptionalDamping& ee_damping,
-                                              const OptionalDamping& base_damping) {
+                                              const OptionalDamping& base_damping,
+                                              const OptionalConditioning& arm_conditioning) {
   using C = Controller<Model_, Law_, Rows_>;
   typename C::Config config;
   config.admittance = admittance;
@@ -147,6 +153,7 @@ std::unique_ptr<AnyController> make_with_rows(const Model_& model,
   config.base_tracking_gain = to_gain<Rows_>(base_gain, "base_tracking_gain");
   config.ee_damping = ee_damping.value_or(default_ee_damping<double>());
   config.base_damping = base_damping.value_or(default_base_damping<double>());
+  config.arm_conditioning = arm_conditioning.value_or(ArmConditioning<double>{});
   return std::make_unique<ControllerAdapter<C>>(model, config);
 }
 
@@ -155,13 +162,14 @@ std::unique_ptr<AnyController> make_controller(const Model_& model,
                                                const typename Law_::Parameters& admittance,
                                                const std::vector<int>& rows, const Gain& ee_gain,
                                                const Gain& base_gain, const OptionalDamping& ee_damping,
-                                               const OptionalDamping& base_damping) {
+                                               const OptionalDamping& base_damping,
+                                               const OptionalConditioning& arm_conditioning) {
   if (rows.size() == 2)
     return make_with_rows<Model_, Law_, 2>(model, admittance, rows, ee_gain, base_gain, ee_damping,
-                                           base_damping);
+                                           base_damping, arm_conditioning);
   if (rows.size() == 3)
     return make_with_rows<Model_, Law_, 3>(model, admittance, rows, ee_gain, base_gain, ee_damping,
-                                           base_damping);
+                                           base_damping, arm_conditioning);
   throw Error("base_rows: " + std::to_string(rows.size()) +
               " rows given, expected 2 (x, y) or 3 (x, y, theta)");
 }
@@ -174,7 +182,7 @@ void def_init(py::class_<AnyController>& cls,
   const auto rest =
       std::make_tuple(py::arg("base_rows") = std::vector<int>{0, 1}, py::arg("ee_tracking_gain") = Gain(40.0),
                       py::arg("base_tracking_gain") = Gain(20.0), py::arg("ee_damping") = py::none(),
-                      py::arg("base_damping") = py::none());
+                      py::arg("base_damping") = py::none(), py::arg("arm_conditioning") = py::none());
   std::apply(
       [&](const auto&... tail) {
         if (default_admittance)
@@ -210,7 +218,27 @@ void bind_controller(py::module_& m) {
       .def_readonly("admittance_gains", &PyControllerReport::admittance_gains, "M, B, K of this cycle")
       .def_readonly("ee", &PyControllerReport::ee, "LevelReport of the EE level")
       .def_readonly("base", &PyControllerReport::base, "LevelReport of the base level")
+      .def_readonly("secondary", &PyControllerReport::secondary,
+                    "LevelReport of the arm-conditioning level (its scale), while it is on")
+      .def_readonly("arm_log_manipulability", &PyControllerReport::arm_log_manipulability,
+                    "m = 1/2 log det(J J^T + lambda^2 I) of the arm, while the conditioning is on")
       .def_readonly("velocity_limited", &PyControllerReport::velocity_limited);
+
+  py::class_<ArmConditioning<double>>(
+      m, "ArmConditioning",
+      "Beyond the paper: a third priority level that moves the arm, within the null space of the EE and\n"
+      "base tasks, up the gradient of its log-manipulability: v_0 = [0; gain dm/dq_m]. gain = 0 is off.")
+      .def(py::init([](double gain, double damping) {
+             ArmConditioning<double> conditioning;
+             conditioning.gain = gain;
+             conditioning.damping = damping;
+             require(conditioning.validate());
+             return conditioning;
+           }),
+           py::arg("gain") = 0.0, py::arg("damping") = ArmConditioning<double>{}.damping)
+      .def_readonly("gain", &ArmConditioning<double>::gain, "rad/s per unit of dm/dq")
+      .def_readonly("damping", &ArmConditioning<double>::damping, "lambda of m")
+      .def_property_readonly("enabled", &ArmConditioning<double>::enabled);
 
   py::class_<AnyController> cls(
       m, "Controller",
@@ -218,7 +246,8 @@ void bind_controller(py::module_& m) {
       "prioritized resolution (eq. 5, 6) -> v = [wheel speeds; arm joint speeds], within the model's\n"
       "input velocity limits. The gain law follows the type of `admittance`: AdmittanceGains (fixed,\n"
       "default Table 2), VariableParameters (eq. 13-17) or EnergyTankParameters. base_rows selects x_b\n"
-      "from q_b = [x, y, theta]: [0, 1] (Sec. 4.2) or [0, 1, 2] (base pose held).");
+      "from q_b = [x, y, theta]: [0, 1] (Sec. 4.2) or [0, 1, 2] (base pose held). arm_conditioning\n"
+      "(vamm.ArmConditioning, default off) adds a third level below both tasks.");
   def_inits<MecanumBased>(cls);
   def_inits<DifferentialDriveBased>(cls);
   def_inits<OmniBased>(cls);

@@ -78,6 +78,7 @@ void bind_config(py::module_& sim) {
       .def_readwrite("law", &C::law)
       .def_readwrite("ee_tracking_gain", &C::ee_tracking_gain)
       .def_readwrite("base_tracking_gain", &C::base_tracking_gain)
+      .def_readwrite("arm_conditioning", &C::arm_conditioning, "vamm.ArmConditioning (off by default)")
       .def_readwrite("wheel_rim_speed_limit", &C::wheel_rim_speed_limit, "m/s")
       .def_readwrite("base_hinge_offset", &C::base_hinge_offset,
                      "the base's stop shifted this far toward the hinge side (m)")

@@ -24,6 +24,7 @@ struct PrioritizedVelocity {
   Eigen::VectorXd velocity;
   LevelReport<double> ee;
   LevelReport<double> base;
+  LevelReport<double> secondary;
   bool velocity_limited = false;
 };
 
@@ -49,7 +50,8 @@ PrioritizedVelocity prioritized_velocity(const Eigen::Ref<const Eigen::MatrixXd>
                                          const Eigen::Ref<const Eigen::VectorXd>& ee_velocity,
                                          const Eigen::Ref<const Eigen::VectorXd>& base_velocity,
                                          const std::optional<Eigen::VectorXd>& velocity_limits,
-                                         const Damping& ee_damping, const Damping& base_damping) {
+                                         const Damping& ee_damping, const Damping& base_damping,
+                                         const std::optional<Eigen::VectorXd>& secondary_velocity) {
   const Eigen::Index inputs = jacobian.cols();
   require_columns(base_jacobian, inputs, "J_b");
   require_rows(ee_velocity, jacobian.rows(), "xdot_e");
@@ -64,11 +66,17 @@ PrioritizedVelocity prioritized_velocity(const Eigen::Ref<const Eigen::MatrixXd>
   }
   Resolution resolution(config);
   PrioritizedVelocity out;
-  out.status = resolution.solve(jacobian, base_jacobian, ee_velocity, base_velocity);
+  if (secondary_velocity) {
+    require_rows(*secondary_velocity, inputs, "secondary_velocity");
+    out.status = resolution.solve(jacobian, base_jacobian, ee_velocity, base_velocity, *secondary_velocity);
+  } else {
+    out.status = resolution.solve(jacobian, base_jacobian, ee_velocity, base_velocity);
+  }
   const auto& result = resolution.result();
   out.velocity = result.velocity;
   out.ee = result.ee;
   out.base = result.base;
+  out.secondary = result.secondary;
   out.velocity_limited = result.velocity_limited;
   return out;
 }
@@ -115,15 +123,18 @@ void bind_redundancy(py::module_& m) {
       .def_readonly("velocity", &PrioritizedVelocity::velocity, "v = [v_b; v_m]; zero unless status is OK")
       .def_readonly("ee", &PrioritizedVelocity::ee, "LevelReport of the EE level")
       .def_readonly("base", &PrioritizedVelocity::base, "LevelReport of the base level")
+      .def_readonly("secondary", &PrioritizedVelocity::secondary,
+                    "LevelReport of the null-space level (its scale), when one is given")
       .def_readonly("velocity_limited", &PrioritizedVelocity::velocity_limited);
 
   m.def(
       "prioritized_velocity", &prioritized_velocity, py::arg("J"), py::arg("J_b"), py::arg("xdot_e"),
       py::arg("xdot_b"), py::arg("velocity_limits") = std::nullopt,
       py::arg("ee_damping") = default_ee_damping<double>(),
-      py::arg("base_damping") = default_base_damping<double>(),
+      py::arg("base_damping") = default_base_damping<double>(), py::arg("secondary_velocity") = std::nullopt,
       "Eq. 6 with the adaptive damping of eq. 5 on both levels:\n"
       "  v = J^+ xdot_e + N (J_b N)^+ (xdot_b - J_b J^+ xdot_e),  N = I - J^+ J,\n"
+      "plus, given secondary_velocity v_0, a third level N_2 v_0 in the null space of both tasks,\n"
       "then scaled into |v_i| <= velocity_limits_i (the base task yields first, then the EE task is scaled\n"
       "along its direction). J: n_1 x n (eq. 1), J_b: n_2 x n (eq. 3). Any sizes.");
 
@@ -152,6 +163,15 @@ void bind_redundancy(py::module_& m) {
           },
           py::arg("J"), py::arg("xdot"), py::arg("damping") = Damping{0.0, 0.0},
           "Adds a level; returns a Status (INVALID_CONFIGURATION once 8 levels are in).")
+      .def(
+          "push_null_space",
+          [](Stack& s, const Eigen::Ref<const Eigen::VectorXd>& secondary_velocity) {
+            require_rows(secondary_velocity, s.inputs(), "secondary_velocity");
+            return s.push_null_space(secondary_velocity);
+          },
+          py::arg("secondary_velocity"),
+          "Adds N_k v_0 as the lowest level (a secondary objective's joint-space velocity v_0, projected\n"
+          "into the null space of every level pushed so far); the null space itself is unchanged.")
       .def(
           "limit_velocity",
           [](Stack& s, const Eigen::Ref<const Eigen::VectorXd>& limits) {

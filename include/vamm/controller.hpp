@@ -5,6 +5,8 @@
 //   2. PD task velocities (eq. 9): x'_e on the compliant pose, x'_b on the base reference (gain K_b)
 //   3. prioritized resolution (eq. 5, 6) with J = [J_b G, J_m] (eq. 1) and [G_b, 0] (eq. 3)
 //   4. v = [wheel speeds; arm joint speeds], within the model's velocity limits
+// Beyond the paper, an optional third level below the two tasks moves the arm up the gradient of its
+// log-manipulability (ArmConditioning).
 // The eq. 9 gains are named tracking gains here, distinct from the admittance stiffness of eq. 10-11.
 #include <Eigen/Core>
 #include <cmath>
@@ -13,6 +15,7 @@
 
 #include "vamm/admittance.hpp"
 #include "vamm/error.hpp"
+#include "vamm/manipulability.hpp"
 #include "vamm/mobile_manipulator.hpp"
 #include "vamm/pose.hpp"
 #include "vamm/quaternion.hpp"
@@ -70,6 +73,30 @@ AdmittanceGains<Scalar_> default_gain_parameters(const FixedGains<Scalar_>*) noe
   return paper_nominal_gains<Scalar_>();
 }
 
+// Beyond the paper: a third priority level, below eq. 6's EE and base tasks, that moves the arm within
+// their null space up the gradient of its log-manipulability m (manipulability.hpp): v_0 = [0; gain
+// dm/dq_m]. It steers the self-motion away from the ill-conditioned postures where a joint-torque-based
+// wrench estimate is least accurate (its error is amplified by up to 1 / sigma_min of the arm's J) and
+// where eq. 5 damps the EE task. gain = 0, the default, is eq. 6 as the paper has it.
+template <typename Scalar_>
+struct ArmConditioning {
+  using Scalar = Scalar_;
+  Scalar gain = Scalar(0);  // rad/s of joint speed per unit of dm/dq
+  // lambda of m = 1/2 log det(J J^T + lambda^2 I): keeps the ascent bounded at a singularity, |dm/dq_i|
+  // <= |dJ/dq_i| / (2 lambda), while below the Gen3's smallest singular values in the door task (0.08-0.1).
+  Scalar damping = Scalar(0.02);
+
+  bool enabled() const noexcept { return gain > Scalar(0); }
+
+  Validation validate() const noexcept {
+    if (!(gain >= Scalar(0)) || !std::isfinite(gain))
+      return Validation::failure("arm_conditioning.gain", double(gain), "must be finite and >= 0");
+    if (!(damping > Scalar(0)) || !std::isfinite(damping))
+      return Validation::failure("arm_conditioning.damping", double(damping), "must be finite and > 0");
+    return {};
+  }
+};
+
 template <typename Scalar_, typename GainLaw_, int BaseRows_>
 struct ControllerConfig {
   using Scalar = Scalar_;
@@ -81,6 +108,7 @@ struct ControllerConfig {
   AdaptiveDamping<Scalar> ee_damping = default_ee_damping<Scalar>();
   AdaptiveDamping<Scalar> base_damping = default_base_damping<Scalar>();
   typename GainLaw_::Parameters admittance = default_gain_parameters(static_cast<const GainLaw_*>(nullptr));
+  ArmConditioning<Scalar> arm_conditioning;
 
   Validation validate() const noexcept {
     for (int i = 0; i < 6; ++i)
@@ -96,7 +124,9 @@ struct ControllerConfig {
     }
     const Validation ee = ee_damping.validate("ee_damping.threshold", "ee_damping.max_damping");
     if (!ee) return ee;
-    return base_damping.validate("base_damping.threshold", "base_damping.max_damping");
+    const Validation base = base_damping.validate("base_damping.threshold", "base_damping.max_damping");
+    if (!base) return base;
+    return arm_conditioning.validate();
   }
 };
 
@@ -111,6 +141,7 @@ struct ControllerReport {
   Twist<Scalar_> compliant_twist = Twist<Scalar_>::Zero();
   AdmittanceGains<Scalar_> admittance_gains;
   PrioritizedResult<Scalar_, Inputs_> resolution;  // v, damping and scaling of each level
+  Scalar_ arm_log_manipulability = Scalar_(0);     // m of the arm, computed while ArmConditioning is on
 };
 
 template <typename Model_, typename GainLaw_, int BaseRows_ = 2>
@@ -135,7 +166,9 @@ class Controller {
         config_(config),
         admittance_(config.admittance),
         resolution_(resolution_config(model, config)),
-        base_jacobian_(BaseRows_, model.inputs()) {
+        base_jacobian_(BaseRows_, model.inputs()),
+        arm_gradient_(model.arm_joints()),
+        secondary_velocity_(model.inputs()) {
     validation_ = validate();
     require(validation_);
     command_.setZero(model.inputs());
@@ -192,8 +225,15 @@ class Controller {
         base_reference_rate + config_.base_tracking_gain.cwiseProduct(report_.base_error);
     model_.base_task_jacobian(config_.base_rows, base_jacobian_);
 
-    status = resolution_.solve(model_.ee_jacobian(), base_jacobian_, report_.ee_task_velocity,
-                               report_.base_task_velocity);
+    if (config_.arm_conditioning.enabled()) {
+      status = update_secondary_velocity();
+      if (ok(status))
+        status = resolution_.solve(model_.ee_jacobian(), base_jacobian_, report_.ee_task_velocity,
+                                   report_.base_task_velocity, secondary_velocity_);
+    } else {
+      status = resolution_.solve(model_.ee_jacobian(), base_jacobian_, report_.ee_task_velocity,
+                                 report_.base_task_velocity);
+    }
     if (!ok(status)) return status;
     report_.resolution = resolution_.result();
     command_ = report_.resolution.velocity;
@@ -228,6 +268,17 @@ class Controller {
     return true;
   }
 
+  // v_0 = [0; gain dm/dq_m] of ArmConditioning, from the arm's Jacobian at this cycle's q.
+  Status update_secondary_velocity() noexcept {
+    const ArmConditioning<Scalar>& conditioning = config_.arm_conditioning;
+    const Status status = log_manipulability(model_.arm().jacobian(), conditioning.damping,
+                                             report_.arm_log_manipulability, arm_gradient_);
+    if (!ok(status)) return status;
+    secondary_velocity_.setZero();
+    secondary_velocity_.tail(model_.arm_joints()) = conditioning.gain * arm_gradient_;
+    return Status::Ok;
+  }
+
   static typename Resolution::Config resolution_config(const Model& model, const Config& config) {
     typename Resolution::Config resolution(model.inputs());
     resolution.ee_damping = config.ee_damping;
@@ -241,6 +292,8 @@ class Controller {
   Admittance<GainLaw> admittance_;
   Resolution resolution_;
   Eigen::Matrix<Scalar, BaseRows_, kInputs> base_jacobian_;
+  Eigen::Matrix<Scalar, Model::kArmJoints, 1> arm_gradient_;  // dm/dq_m
+  Inputs secondary_velocity_;                                 // v_0
   Validation validation_;
   Inputs command_;
   Report report_;

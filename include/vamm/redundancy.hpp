@@ -163,6 +163,26 @@ class TaskStack {
     return Status::Ok;
   }
 
+  // Adds N_k v_0 as the lowest level: the gradient projection of a secondary objective (v_0, one entry
+  // per input, e.g. a joint-space ascent direction), which moves only within the null space of every
+  // level pushed so far (exactly while they are undamped). It has no task rows, so it leaves N_k as it
+  // was; its report has sigma_min = 0 and damping = 0. On a non-finite input or result nothing changes.
+  template <typename DerivedV>
+  Status push_null_space(const Eigen::MatrixBase<DerivedV>& secondary_velocity) noexcept {
+    if (levels_ >= MaxLevels_) return Status::InvalidConfiguration;
+    if (!detail::all_finite(secondary_velocity)) return Status::NonFiniteInput;
+    auto contribution = contributions_.col(levels_);
+    project_columns(secondary_velocity, contribution);
+    if (!detail::all_finite(contribution)) {
+      contribution.setZero();
+      return Status::NumericalFailure;
+    }
+    velocity_ += contribution;
+    reports_[levels_] = LevelReport<Scalar>{Scalar(0), Scalar(0), Scalar(1)};
+    ++levels_;
+    return Status::Ok;
+  }
+
   // Scales the levels' contributions so that |v_i| <= limits_i (+inf: unlimited), from the top: each
   // level keeps the largest scale in [0, 1] for which the sum of the levels above it and its own scaled
   // contribution stays within the limits. A lower level therefore yields first (it only gets the room
@@ -366,7 +386,8 @@ struct PrioritizedResult {
   Eigen::Matrix<Scalar_, Inputs_, 1> velocity;  // v = [v_b; v_m] (wheel speeds, then arm joint speeds)
   LevelReport<Scalar_> ee;
   LevelReport<Scalar_> base;
-  bool velocity_limited = false;  // true if the limits scaled the command (base first, then EE)
+  LevelReport<Scalar_> secondary;  // the null-space level, when solve() is given one (else default)
+  bool velocity_limited = false;   // true if the limits scaled the command (lowest level first)
 };
 
 // Eq. 6 with adaptive damping on both levels and velocity limits. The task dimensions (n_1 = 6 for the
@@ -387,7 +408,7 @@ class PrioritizedResolution {
   Validation validate() const noexcept { return validation_; }
   const Config& config() const noexcept { return config_; }
   const Result& result() const noexcept { return result_; }
-  const TaskStack<Scalar, Inputs_, 2>& stack() const noexcept { return stack_; }
+  const TaskStack<Scalar, Inputs_, 3>& stack() const noexcept { return stack_; }
 
   // v = J^+ x'_e + N (J_b N)^+ (x'_b - J_b J^+ x'_e), then limited. J: n_1 x inputs (eq. 1),
   // base_jacobian: n_2 x inputs (eq. 3). Any error leaves v = 0.
@@ -395,27 +416,52 @@ class PrioritizedResolution {
   Status solve(const Eigen::MatrixBase<DerivedJ>& jacobian, const Eigen::MatrixBase<DerivedJb>& base_jacobian,
                const Eigen::MatrixBase<DerivedXe>& ee_velocity,
                const Eigen::MatrixBase<DerivedXb>& base_velocity) noexcept {
+    return solve_levels(jacobian, base_jacobian, ee_velocity, base_velocity,
+                        static_cast<const Eigen::Matrix<Scalar, Inputs_, 1>*>(nullptr));
+  }
+
+  // Beyond eq. 6, a third level: v + N_2 v_0, the secondary velocity v_0 (one entry per input) projected
+  // into the null space of both tasks (TaskStack::push_null_space); it yields first to the limits.
+  template <typename DerivedJ, typename DerivedJb, typename DerivedXe, typename DerivedXb, typename DerivedV>
+  Status solve(const Eigen::MatrixBase<DerivedJ>& jacobian, const Eigen::MatrixBase<DerivedJb>& base_jacobian,
+               const Eigen::MatrixBase<DerivedXe>& ee_velocity,
+               const Eigen::MatrixBase<DerivedXb>& base_velocity,
+               const Eigen::MatrixBase<DerivedV>& secondary_velocity) noexcept {
+    return solve_levels(jacobian, base_jacobian, ee_velocity, base_velocity, &secondary_velocity);
+  }
+
+ private:
+  template <typename DerivedJ, typename DerivedJb, typename DerivedXe, typename DerivedXb,
+            typename Secondary>
+  Status solve_levels(const Eigen::MatrixBase<DerivedJ>& jacobian,
+                      const Eigen::MatrixBase<DerivedJb>& base_jacobian,
+                      const Eigen::MatrixBase<DerivedXe>& ee_velocity,
+                      const Eigen::MatrixBase<DerivedXb>& base_velocity,
+                      const Secondary* secondary) noexcept {
     result_.velocity.setZero();
     if (!validation_) return Status::InvalidConfiguration;
     // All inputs first, so that a NaN is reported as such even when the EE level would fail anyway.
     if (!detail::all_finite(jacobian) || !detail::all_finite(base_jacobian) ||
-        !detail::all_finite(ee_velocity) || !detail::all_finite(base_velocity))
+        !detail::all_finite(ee_velocity) || !detail::all_finite(base_velocity) ||
+        (secondary && !detail::all_finite(*secondary)))
       return Status::NonFiniteInput;
     stack_.clear();
     Status status = stack_.push(jacobian, ee_velocity, config_.ee_damping);
     if (ok(status)) status = stack_.push(base_jacobian, base_velocity, config_.base_damping);
+    if (ok(status) && secondary) status = stack_.push_null_space(*secondary);
     if (!ok(status)) return status;
     result_.velocity_limited = stack_.limit_velocity(config_.velocity_limits);
     result_.velocity = stack_.velocity();
     result_.ee = stack_.report(0);
     result_.base = stack_.report(1);
+    result_.secondary = secondary ? stack_.report(2) : LevelReport<Scalar>{};
     return Status::Ok;
   }
 
- private:
+
   Config config_;
   Validation validation_;
-  TaskStack<Scalar, Inputs_, 2> stack_;
+  TaskStack<Scalar, Inputs_, 3> stack_;
   Result result_;
 };
 

@@ -252,6 +252,59 @@ TEST_CASE("bad input: error status, zero command, the admittance state untouched
   CHECK((controller.command() - twin.command()).norm() == 0.0);
 }
 
+TEST_CASE("arm conditioning climbs the arm's log-manipulability within the null space of both tasks") {
+  // Hold the EE and base references at an asymmetric posture (at the symmetric q0 the swivel's gradient
+  // vanishes): only the self-motion moves, up the measure.
+  Vector10 q;
+  q << 0.2, -0.1, 0.3, 0.3, 0.4, -0.3, 1.2, 0.2, 0.14, 0.1;
+  // The reference measure from the singular values: sum_i 1/2 log(sigma_i^2 + lambda^2).
+  auto svd_measure = [](const MecanumWmm& model, double damping) {
+    const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(model.arm().jacobian()).singularValues();
+    return 0.5 * (sigma.array().square() + damping * damping).log().sum();
+  };
+  MecanumWmm model = mecanum_wmm();
+  REQUIRE(model.update(q) == vamm::Status::Ok);
+  const vamm::Pose<double> x_e = ee_pose_at(model, q);
+  const Eigen::Vector2d x_b = q.head<2>();
+
+  FixedController::Config config;
+  config.arm_conditioning.gain = 1.0;
+  const double damping = config.arm_conditioning.damping;
+  const double m_start = svd_measure(model, damping);
+  FixedController controller(model, config);
+  controller.reset(x_e);
+  const double dt = 1e-3;
+  REQUIRE(controller.step(q, vamm::Wrenchd::Zero(), x_e, vamm::Twistd::Zero(), x_b, Eigen::Vector2d::Zero(),
+                          dt) == vamm::Status::Ok);
+  // At rest on the references the task velocities vanish and v = N v_0: J v = 0 and J_b v = 0.
+  const Eigen::VectorXd v = controller.command();
+  CHECK(v.norm() > 1e-3);
+  CHECK((model.ee_jacobian() * v).norm() < 1e-9);
+  CHECK((model.base_task_jacobian(vamm::leading_base_rows<2>()) * v).norm() < 1e-9);
+  CHECK(controller.report().arm_log_manipulability == Approx(m_start).epsilon(1e-10));
+  // The measure's rate along v (central differences of the SVD measure) is positive.
+  const Eigen::VectorXd rates = model.coordinate_rates(v);
+  MecanumWmm ahead = model, behind = model;
+  const double h = 1e-4;
+  REQUIRE(ahead.update(q + h * rates) == vamm::Status::Ok);
+  REQUIRE(behind.update(q - h * rates) == vamm::Status::Ok);
+  CHECK(svd_measure(ahead, damping) - svd_measure(behind, damping) > 0);
+
+  for (int k = 0; k < 3000; ++k) {
+    REQUIRE(controller.step(q, vamm::Wrenchd::Zero(), x_e, vamm::Twistd::Zero(), x_b,
+                            Eigen::Vector2d::Zero(), dt) == vamm::Status::Ok);
+    REQUIRE(model.update(q) == vamm::Status::Ok);
+    q += dt * model.coordinate_rates(controller.command());
+  }
+  REQUIRE(model.update(q) == vamm::Status::Ok);
+  INFO("log-manipulability " << m_start << " -> " << svd_measure(model, damping));
+  CHECK(svd_measure(model, damping) > m_start + 0.005);  // 0.010 measured
+  const vamm::Pose<double> x_end = ee_pose_at(model, q);
+  CHECK((x_end.position - x_e.position).norm() < 1e-6);
+  CHECK(x_end.orientation.angularDistance(x_e.orientation) < 1e-6);
+  CHECK((q.head<2>() - x_b).norm() < 1e-6);
+}
+
 TEST_CASE("the controller configuration is validated at construction, naming the field") {
   FixedController::Config config;
   config.ee_tracking_gain(3) = -1.0;
@@ -267,6 +320,14 @@ TEST_CASE("the controller configuration is validated at construction, naming the
   config = FixedController::Config{};
   config.admittance.translational.mass(0) = 0.0;
   CHECK_THROWS_AS(FixedController(mecanum_wmm(), config), vamm::Error);
+  config = FixedController::Config{};
+  config.arm_conditioning.gain = -1.0;
+  CHECK_THROWS_WITH(FixedController(mecanum_wmm(), config),
+                    "vamm: arm_conditioning.gain = -1: must be finite and >= 0");
+  config.arm_conditioning = {};
+  config.arm_conditioning.damping = 0.0;
+  CHECK_THROWS_WITH(FixedController(mecanum_wmm(), config),
+                    "vamm: arm_conditioning.damping = 0: must be finite and > 0");
 }
 
 TEST_CASE("step() allocates nothing for a fixed-size model") {
@@ -283,6 +344,18 @@ TEST_CASE("step() allocates nothing for a fixed-size model") {
   const vamm::Status status = controller.step(q, push, x_e, vamm::Twistd::Zero(), base, rate, 1e-3);
   Eigen::internal::set_is_malloc_allowed(true);
   CHECK(status == vamm::Status::Ok);
+  CHECK(eigen_assertion_failures.load() == before);
+
+  C::Config conditioned;
+  conditioned.arm_conditioning.gain = 0.05;
+  C conditioned_controller(mecanum_wmm(), conditioned);
+  conditioned_controller.reset(x_e);
+  Eigen::internal::set_is_malloc_allowed(false);
+  const vamm::Status conditioned_status =
+      conditioned_controller.step(q, push, x_e, vamm::Twistd::Zero(), base, rate, 1e-3);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(conditioned_status == vamm::Status::Ok);
+  CHECK(conditioned_controller.report().resolution.secondary.scale > 0.0);
   CHECK(eigen_assertion_failures.load() == before);
 }
 

@@ -496,6 +496,56 @@ TEST_CASE("velocity limits: the base task yields first and the EE direction is k
   }
 }
 
+TEST_CASE("a null-space level adds N v_0, v_0 less its part in both tasks' rows, and yields first") {
+  std::mt19937 rng(12);
+  const Matrix6x11 j = random_jacobian(rng);
+  const Matrix2x11 jb = random_base_jacobian(rng);
+  const Vector6 xe = 0.05 * random_vector<6>(rng);
+  const Eigen::Vector2d xb = 0.02 * random_vector<2>(rng);
+  const Vector11 secondary = random_vector<kInputs>(rng);
+  Resolution resolution{undamped_config()};
+  REQUIRE(resolution.solve(j, jb, xe, xb) == vamm::Status::Ok);
+  const Vector11 two_levels = resolution.result().velocity;
+  REQUIRE(resolution.solve(j, jb, xe, xb, secondary) == vamm::Status::Ok);
+  const Vector11 added = resolution.result().velocity - two_levels;
+
+  // The reference projector onto the null space of both tasks' rows, by SVD.
+  Eigen::MatrixXd tasks(8, kInputs);
+  tasks << j, jb;
+  const Eigen::MatrixXd projector = Eigen::MatrixXd::Identity(kInputs, kInputs) - svd_pinv(tasks) * tasks;
+  CHECK((added - projector * secondary).norm() < 1e-9);
+  CHECK((j * added).norm() < 1e-9);
+  CHECK((jb * added).norm() < 1e-9);
+  CHECK(added.norm() > 0.1 * secondary.norm());  // 3 of its 11 dimensions are left free
+  CHECK(resolution.result().secondary.scale == 1.0);
+
+  // Limits that the two tasks fit within, but not the secondary velocity: it alone is scaled.
+  Resolution::Config config = undamped_config();
+  config.velocity_limits.setConstant(two_levels.cwiseAbs().maxCoeff() + 0.1 * added.cwiseAbs().maxCoeff());
+  Resolution limited{config};
+  REQUIRE(limited.solve(j, jb, xe, xb, secondary) == vamm::Status::Ok);
+  const auto& result = limited.result();
+  CHECK(result.velocity_limited);
+  CHECK(result.ee.scale == 1.0);
+  CHECK(result.base.scale == 1.0);
+  CHECK(result.secondary.scale > 0.0);
+  CHECK(result.secondary.scale < 1.0);
+  CHECK((result.velocity - (two_levels + result.secondary.scale * added)).norm() < 1e-9);
+  CHECK((j * result.velocity - xe).norm() < 1e-9);
+
+  // A non-finite secondary velocity is refused with a zero command; none is allocated either.
+  Vector11 bad = secondary;
+  bad(8) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(resolution.solve(j, jb, xe, xb, bad) == vamm::Status::NonFiniteInput);
+  CHECK(resolution.result().velocity.isZero(0.0));
+  const int before = eigen_assertion_failures.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  const vamm::Status status = resolution.solve(j, jb, xe, xb, secondary);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(status == vamm::Status::Ok);
+  CHECK(eigen_assertion_failures.load() == before);
+}
+
 TEST_CASE("non-finite input gives an error status and a zero command") {
   std::mt19937 rng(8);
   Resolution resolution{Resolution::Config{}};

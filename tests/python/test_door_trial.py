@@ -59,6 +59,7 @@ def cpp_config(cfg, index, seed, law):
                   "energy_tank": vsim.DoorTrialLaw.TANK}[law]
     config.ee_tracking_gain = dc["ee_tracking_gain"]
     config.base_tracking_gain = dc["base_tracking_gain"]
+    config.arm_conditioning = door.arm_conditioning(dc)
     config.wheel_rim_speed_limit = cfg["common"]["wheel_rim_speed_limit_m_s"]
     config.base_hinge_offset = dc["base_hinge_offset_m"]
     config.grasp_in_phase_c = True  # door.trial() closes the gripper in C, at rest

@@ -101,6 +101,14 @@ class Cholesky {
     return x;
   }
 
+  // log det A = sum_j log d_j, after a successful compute(): finite even where det A under- or
+  // overflows.
+  Scalar log_determinant() const noexcept {
+    Scalar sum = Scalar(0);
+    for (Eigen::Index j = 0; j < factor_.rows(); ++j) sum += std::log(factor_.coeff(j, j));
+    return sum;
+  }
+
   // The Cholesky factor L D^(1/2) of A = (L D^(1/2)) (L D^(1/2))^T, valid in its lower triangle after a
   // successful compute(); formed on each call (square roots), for inspection rather than the hot path.
   Matrix lower() const noexcept {

@@ -140,6 +140,12 @@ CONFIG = {
         # 0.5 s blend rang it to a peak torque of 2.8 N m and 1 s to 0.87, where 2 and 4 s leave 0.72 N m.
         "replan_swing": False,
         "replan_blend_s": 2.0,
+        # Beyond the paper, off by default (gain 0: eq. 6's two levels): a third priority level that moves
+        # the arm within the null space of the EE and base tasks up the gradient of its log-manipulability
+        # (vamm.ArmConditioning), away from the postures where the wrench estimate is least accurate.
+        # v_0 = gain dm/dq in rad/s; the damping lambda of m keeps it bounded at a singularity.
+        "arm_conditioning_gain": 0.0,
+        "arm_conditioning_damping": 0.02,
         # Oscillation of the force in D-E: peak-to-peak of the part above 2 Hz (paper: below 5 N, 0.2 N m).
         "oscillation_cutoff_hz": 2.0,
         # Overrides of each law's paper parameters (Sec. 4.3, Table 2) per law name, nested as

@@ -62,6 +62,13 @@ def estimated_door_parameters(cfg):
     return p
 
 
+def arm_conditioning(dc):
+    """The controller's third level (vamm.ArmConditioning) from the door section: off at gain 0."""
+    import vamm
+
+    return vamm.ArmConditioning(gain=dc["arm_conditioning_gain"], damping=dc["arm_conditioning_damping"])
+
+
 def _set_fields(target, overrides, what, path=""):
     """target with the fields that overrides names set, nested as target's own fields are (e.g.
     {"rotational": {"b_min": 2.5}}); an unknown name raises ValueError naming it, after `what`."""
@@ -159,7 +166,8 @@ def prepare(spec):
     gains = law_parameters(law, spec.get("admittance", dc["admittance"].get(law)))
     controller = vamm.Controller(wmm, gains, base_rows=dc["base_rows"],
                                  ee_tracking_gain=dc["ee_tracking_gain"],
-                                 base_tracking_gain=dc["base_tracking_gain"])
+                                 base_tracking_gain=dc["base_tracking_gain"],
+                                 arm_conditioning=arm_conditioning(dc))
     controller.reset(p0, quat0)
 
     true_door = vamm.Door()

@@ -70,6 +70,7 @@ struct DoorTrialConfig {
   DoorTrialLaw law = DoorTrialLaw::Variable;
   double ee_tracking_gain = 40.0;      // K_e of eq. 9 (Sec. 4.2)
   double base_tracking_gain = 20.0;    // K_b
+  ArmConditioning<double> arm_conditioning;  // beyond the paper: off (gain 0) by default
   double wheel_rim_speed_limit = 1.1;  // m/s, a Ridgeback-class platform's top speed
   // The base stops where the EE keeps its initial planar offset from the base at the grasp, shifted this
   // far toward the hinge side of the handle (m) so that the forearm keeps clear of the latch-side jamb.
@@ -139,6 +140,8 @@ struct DoorTrialConfig {
     if (!positive(success_door_angle) || !(success_door_angle <= planned_door.opening_limit))
       return Validation::failure("success_door_angle", success_door_angle, "must lie in (0, opening_limit]");
     if (!start.allFinite()) return Validation::failure("start", 0.0, "must be finite");
+    const Validation conditioning = arm_conditioning.validate();
+    if (!conditioning.valid()) return conditioning;
     return replan.validate();
   }
 
@@ -393,6 +396,7 @@ DoorTrialResult run_door_trial_with(Simulation& sim, const DoorTrialConfig& conf
   controller_config.admittance = paper_law_parameters(static_cast<const Law_*>(nullptr));
   controller_config.ee_tracking_gain.setConstant(config.ee_tracking_gain);
   controller_config.base_tracking_gain.setConstant(config.base_tracking_gain);
+  controller_config.arm_conditioning = config.arm_conditioning;
   Controller controller(wmm, controller_config);
   controller.reset(ee0);
   DoorTrialReference reference(config, ee0, q0.head<3>(), sim.control_period());
