@@ -125,6 +125,10 @@ def test_door_one_trial_per_scenario(tmp_path):
         for key in ("push_torque_lever_axis_nm", "push_torque_vertical_nm"):
             assert push[key] <= block["peak_ee_torque_nm"][0], (name, key)
         assert 0.0 < push["push_lever_angle_rad"] <= np.radians(45.0) + 0.01, name
+        # What the estimate reads at its D-E peak, as the paper measured it: at least most of the lever
+        # spring's 0.5-0.6 N m, and within the estimate's error of the true peak (0.40 N m on average at
+        # the true peaks of the ten-seed sweep).
+        assert 0.4 < block["peak_ee_torque_estimated_nm"][0] < block["peak_ee_torque_nm"][0] + 0.5, name
         # The hinge fitted over E to the lever axis point the tool implies is far nearer the true one than
         # the plan's, whose radius is 3 cm too long (hinge_radius_error_m): the whole 40 degree swing is
         # fitted, and the point is on a circle about the hinge whatever the lever does (0.1-0.5 mm off

@@ -29,7 +29,8 @@ SCENARIOS = [("scenario1", 0, "variable"), ("scenario2", 1, "variable"), ("scena
              ("scenario1_fixed", 0, "fixed")]
 METRICS = ["peak_mb_error_mm", "rms_mb_error_mm", "peak_ee_force_n", "peak_ee_torque_nm",
            "min_obstacle_clearance_m", "door_angle_rad", "oscillation_force_pp_n", "oscillation_torque_pp_nm",
-           "peak_ee_force_estimated_n", "peak_ee_force_whole_trial_n", "peak_ee_torque_whole_trial_nm",
+           "peak_ee_force_estimated_n", "peak_ee_torque_estimated_nm", "peak_ee_force_whole_trial_n",
+           "peak_ee_torque_whole_trial_nm",
            "min_arm_sigma_de", "duration_s"]
 # Phase E in the door's own axes (push_decomposition).
 PUSH_METRICS = ["push_force_tangential_n", "push_force_radial_n", "push_force_vertical_n",
@@ -538,6 +539,9 @@ def metrics(log, cfg):
         "peak_ee_torque_whole_trial_nm": float(torque.max()),
         "peak_ee_force_estimated_n": float(np.linalg.norm(log["estimated"][de, :3], axis=1).max()) if de.any()
         else float("nan"),
+        # As the paper measured its door task: with the joint-torque-based estimate (Sec. 4.1), not a sensor.
+        "peak_ee_torque_estimated_nm": float(np.linalg.norm(log["estimated"][de, 3:], axis=1).max())
+        if de.any() else float("nan"),
         "min_obstacle_clearance_m": float(log["clearance"][:, 0].min()),
         # The arm's wrench observability over D-E (see arm_sigma_min): the least sigma_min of J.
         "min_arm_sigma_de": float(arm_sigma_min(log["q"][de, 3:], log["tool_length"][0]).min()) if de.any()
@@ -736,7 +740,8 @@ def table(summary):
     lines = ["| metric | " + " | ".join(n for n, _, _ in SCENARIOS) + " |", "|---|" + "---|" * len(SCENARIOS)]
     lines.append("| successes | " + " | ".join(successes(summary[n]) for n, _, _ in SCENARIOS) + " |")
     for key, digits in (("peak_mb_error_mm", 2), ("rms_mb_error_mm", 2), ("peak_ee_force_n", 1),
-                        ("peak_ee_torque_nm", 2), ("min_obstacle_clearance_m", 3), ("door_angle_rad", 3),
+                        ("peak_ee_torque_nm", 2), ("peak_ee_force_estimated_n", 1), ("peak_ee_torque_estimated_nm", 2),
+                        ("min_obstacle_clearance_m", 3), ("door_angle_rad", 3),
                         ("min_arm_sigma_de", 3),
                         ("oscillation_force_pp_n", 2), ("oscillation_torque_pp_nm", 3),
                         *((key, 2) for key in PUSH_METRICS + HINGE_METRICS + REPLAN_METRICS)):
