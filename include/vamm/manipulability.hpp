@@ -17,6 +17,7 @@
 // lambda^2 I)^-1, dm/dq_i = 1/2 tr(M (dJ_i J^T + J dJ_i^T)) = sum_c (M J_c) . dJ_c/dq_i.
 // Everything is 6-vectors and one 6 x 6 factorization: heap-free for any n, O(n^2).
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross()
 #include <cmath>
 
 #include "vamm/detail/cholesky.hpp"
@@ -93,10 +94,18 @@ Status log_manipulability(const Eigen::MatrixBase<DerivedJ>& jacobian, typename 
   if (!ok(status)) return status;
   detail::Matrix6Of<DerivedJ> inverse;
   factor.inverse(inverse);
+  // (M J_c) . dJ_c/dq_i with the cross products moved out of the inner loop (x . (y x z) = y . (z x x)):
+  //   i < c:   w_i . (v_c x (M J_c)_v + w_c x (M J_c)_w),   i >= c:  v_i . ((M J_c)_v x w_c).
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   for (Eigen::Index c = 0; c < jacobian.cols(); ++c) {
     const Eigen::Matrix<Scalar, 6, 1> weighted = inverse * jacobian.col(c);  // M J_c
-    for (Eigen::Index i = 0; i < jacobian.cols(); ++i)
-      gradient(i) += weighted.dot(jacobian_column_derivative(jacobian, i, c));
+    const Vector3 v_c = jacobian.col(c).template head<3>(), w_c = jacobian.col(c).template tail<3>();
+    const Vector3 weighted_v = weighted.template head<3>(), weighted_w = weighted.template tail<3>();
+    const Vector3 before = v_c.cross(weighted_v) + w_c.cross(weighted_w);
+    const Vector3 after = weighted_v.cross(w_c);
+    for (Eigen::Index i = 0; i < c; ++i) gradient(i) += jacobian.col(i).template tail<3>().dot(before);
+    for (Eigen::Index i = c; i < jacobian.cols(); ++i)
+      gradient(i) += jacobian.col(i).template head<3>().dot(after);
   }
   value = factor.log_determinant() / 2;
   return Status::Ok;

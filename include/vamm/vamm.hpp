@@ -18,6 +18,7 @@
 #include "vamm/gen3.hpp"
 #include "vamm/mobile_manipulator.hpp"
 #include "vamm/redundancy.hpp"
+#include "vamm/manipulability.hpp"
 
 #include "vamm/estimation.hpp"
 
