@@ -458,7 +458,6 @@ class PrioritizedResolution {
     return Status::Ok;
   }
 
-
   Config config_;
   Validation validation_;
   TaskStack<Scalar, Inputs_, 3> stack_;

@@ -231,6 +231,20 @@ def test_the_online_replan_puts_the_reference_on_the_held_point_path(trials, ret
     assert replanned["metrics"]["push_hinge_ready_error_mm"] < 5.0
 
 
+def test_the_arm_conditioning_level_raises_sigma_min_alike_in_both_trials(trials):
+    """door.arm_conditioning_gain (vamm.ArmConditioning) reaches the controller in both loops alike, and
+    the level raises the arm's least sigma_min over D-E above the plain trial's (0.094 -> 0.097 in this
+    trial; 0.100 -> 0.108 in the README's seed 1 trial 0)."""
+    cfg = copy.deepcopy(experiment_config.CONFIG)
+    cfg["door"]["arm_conditioning_gain"] = 2.0
+    _, cpp, python = both_trials(cfg, SEED)
+    cpp_metrics = door.metrics(as_door_log(cpp, cfg), cfg)
+    assert python["success"] and cpp["success"]
+    assert cpp_metrics["min_arm_sigma_de"] == pytest.approx(python["metrics"]["min_arm_sigma_de"],
+                                                            rel=PEAK_RELATIVE_TOLERANCE)
+    assert python["metrics"]["min_arm_sigma_de"] > 1.02 * trials[2]["metrics"]["min_arm_sigma_de"]
+
+
 def test_with_a_single_grasp_attempt_the_miss_aborts_the_trial():
     cfg = copy.deepcopy(experiment_config.CONFIG)
     cfg["door"]["grasp_attempts"] = 1  # the paper's single attempt
