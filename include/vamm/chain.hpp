@@ -137,10 +137,13 @@ class Chain {
     if (!q.allFinite()) return Status::NonFiniteInput;
     // The z joints' sines and cosines first: they do not depend on each other, so the processor
     // overlaps them, where inside the frame recursion each would wait for the frame before.
+    // The angle is read once: a second read after the store to sin_ (which the compiler cannot prove
+    // apart from q) would be another value to it, and it would no longer fuse sin and cos into sincos.
     for (int i = 0; i < count_; ++i) {
       if (!z_axis_[index(i)]) continue;
-      sin_(i) = std::sin(q(i));
-      cos_(i) = std::cos(q(i));
+      const Scalar angle = q(i);
+      sin_(i) = std::sin(angle);
+      cos_(i) = std::cos(angle);
     }
     Transform pose = Transform::Identity();
     for (int i = 0; i < count_; ++i) {
