@@ -281,6 +281,43 @@ void bind_sequencer(py::module_& m) {
       .def("__str__", [](DoorPhase p) { return to_string(p); })
       .def_property_readonly("letter", [](DoorPhase p) { return std::string(1, phase_letter(p)); });
 
+  using L = LeverReleaseParameters<double>;
+  py::class_<L>(m, "LeverReleaseParameters",
+                "Letting the lever go in E (beyond the paper): the press stops when the latch lets go, and\n"
+                "the lever turns back to rest_angle once the door reference has passed clear_door_angle.")
+      .def(py::init<>())
+      .def_readwrite("enabled", &L::enabled, "off: the lever is held at the plan's throw through E")
+      .def_readwrite("stop_duration", &L::stop_duration, "the press's deceleration after the latch [s]")
+      .def_readwrite("clear_door_angle", &L::clear_door_angle, "the door angle the bolt clears at [rad]")
+      .def_readwrite("rest_angle", &L::rest_angle, "where the lever returns to, clear of its stop [rad]")
+      .def_readwrite("return_duration", &L::return_duration, "[s]");
+
+  using R = LeverRelease<double>;
+  py::class_<R>(m, "LeverRelease", "The lever reference's profile after the latch lets go.")
+      .def(py::init<const L&>(), py::arg("parameters") = L())
+      .def(
+          "begin",
+          [](R& r, double time, double angle, double rate) {
+            detail::MinimumJerk<double> pressed;
+            pressed.progress = angle;
+            pressed.rate = rate;
+            r.begin(time, pressed);
+          },
+          py::arg("time"), py::arg("angle"), py::arg("rate"), "the latch let go at time, the lever at angle")
+      .def("update", &R::update, py::arg("time"), py::arg("door_reference"))
+      .def("reset", &R::reset)
+      .def(
+          "profile",
+          [](const R& r, double time) {
+            const detail::MinimumJerk<double> p = r.profile(time);
+            return std::make_tuple(p.progress, p.rate, p.acceleration);
+          },
+          py::arg("time"), "(angle, rate, acceleration) of the lever reference")
+      .def_property_readonly("begun", &R::begun)
+      .def_property_readonly("returning", &R::returning)
+      .def_property_readonly("held_angle", &R::held_angle)
+      .def_property_readonly("parameters", &R::parameters);
+
   using P = DoorSequencerParameters<double>;
   py::class_<P>(m, "DoorSequencerParameters", "Trajectory and base-path parameters, phase timing [s].")
       .def(py::init<>())
@@ -292,7 +329,8 @@ void bind_sequencer(py::module_& m) {
       .def_readwrite("grasp_attempts", &P::grasp_attempts, "closings of the gripper before a miss aborts")
       .def_readwrite("reobserve_duration", &P::reobserve_duration, "rest at the pre-grasp pose after a miss")
       .def_readwrite("release_timeout", &P::release_timeout)
-      .def_readwrite("base_follow_fraction", &P::base_follow_fraction);
+      .def_readwrite("base_follow_fraction", &P::base_follow_fraction)
+      .def_readwrite("lever_release", &P::lever_release, "LeverReleaseParameters (off by default)");
 
   using S = PyDoorSequencer;
   py::class_<S>(m, "DoorSequencer",

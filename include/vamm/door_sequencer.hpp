@@ -20,6 +20,10 @@
 // except D -> E when the latch lets go early, where the lever keeps its own timing, so the reference
 // velocity is continuous throughout.
 //
+// With lever_release enabled (beyond the paper; LeverRelease) the press stops when the latch lets go, and
+// the lever turns back towards rest once the door has opened past the bolt's clearance, instead of being
+// held at the throw through the whole swing.
+//
 // In E the swing can be re-planned about a better door (replan_swing), e.g. one re-anchored on the
 // hinge fitted to the grasped handle's path (HingeEstimator, door_about_hinge): the reference is carried
 // from the old arc onto the new one by a minimum-jerk blend, so that it stays continuous in pose and
@@ -32,6 +36,7 @@
 #include "vamm/door.hpp"
 #include "vamm/door_trajectory.hpp"
 #include "vamm/error.hpp"
+#include "vamm/lever_release.hpp"
 #include "vamm/pose.hpp"
 #include "vamm/quaternion.hpp"
 #include "vamm/status.hpp"
@@ -98,6 +103,7 @@ struct DoorSequencerParameters {
   Scalar reobserve_duration = Scalar(1.0);    // after a miss, the rest at the pre-grasp pose [s]
   Scalar release_timeout = Scalar(2.0);       // after the press arc, E starts even without the event [s]
   Scalar base_follow_fraction = Scalar(0.5);  // share of the EE's planar motion in E that the base takes
+  LeverReleaseParameters<Scalar> lever_release;  // letting the lever go in E (off: held at the throw)
 
   Validation validate() const noexcept {
     const Validation own_trajectory = trajectory.validate();
@@ -119,7 +125,7 @@ struct DoorSequencerParameters {
       return Validation::failure("release_timeout", double(release_timeout), "must be finite and >= 0");
     if (!(base_follow_fraction >= Scalar(0)) || !(base_follow_fraction <= Scalar(1)))
       return Validation::failure("base_follow_fraction", double(base_follow_fraction), "must lie in [0, 1]");
-    return Validation{};
+    return lever_release.validate();
   }
 };
 
@@ -139,7 +145,8 @@ class DoorSequencer {
         trajectory_(planned_door, parameters.trajectory),
         swing_(trajectory_),
         replanned_(trajectory_),
-        path_(parameters.base_path) {
+        path_(parameters.base_path),
+        lever_release_(parameters.lever_release) {
     validation_ = validate();
     require(validation_);
   }
@@ -187,6 +194,7 @@ class DoorSequencer {
     reobserve_start_ = Scalar(0);
     swing_ = trajectory_;
     replanning_ = false;
+    lever_release_.reset();
     enter(avoid_end_ > Scalar(0) ? DoorPhase::Avoid : DoorPhase::Approach, Scalar(0));
     compute_references();
     return PlanStatus::Ok;
@@ -310,6 +318,7 @@ class DoorSequencer {
         (latch_seen_ || press_elapsed >= press_duration + parameters_.release_timeout)) {
       enter(DoorPhase::Push, time_);
       swing_start_ = time_;
+      if (parameters_.lever_release.enabled) lever_release_.begin(time_, swing_.lever_profile(press_elapsed));
     }
     if (phase_ == DoorPhase::Push && time_ - swing_start_ >= parameters_.trajectory.swing_duration &&
         press_elapsed >= press_duration)
@@ -402,8 +411,9 @@ class DoorSequencer {
     const Scalar press_elapsed = time_ - press_start_;
     const bool swinging = phase_ == DoorPhase::Push || phase_ == DoorPhase::Done;
     const Scalar swing_elapsed = swinging ? time_ - swing_start_ : Scalar(-1);
-    lever_reference_ = trajectory_.lever_profile(press_elapsed).progress;
     door_reference_ = trajectory_.door_profile(swing_elapsed).progress;
+    lever_release_.update(time_, door_reference_);
+    lever_reference_ = lever_at(trajectory_, press_elapsed).progress;
     Vector3 swung, swung_rate;
     arc_on(swing_, press_elapsed, swing_elapsed, ee_pose_, ee_twist_, swung, swung_rate);
     if (replanning_) blend_in_replan(press_elapsed, swing_elapsed, swung, swung_rate);
@@ -419,11 +429,19 @@ class DoorSequencer {
   // rest, at E's start, so the base starts smoothly).
   void arc_on(const DoorTrajectory<Scalar>& arc, Scalar press_elapsed, Scalar swing_elapsed,
               Pose<Scalar>& pose, Twist<Scalar>& twist, Vector3& swung, Vector3& swung_rate) const noexcept {
-    arc.door_arc(press_elapsed, swing_elapsed, pose, twist);
-    const detail::MinimumJerk<Scalar> lever = arc.lever_profile(press_elapsed);
+    const detail::MinimumJerk<Scalar> lever = lever_at(arc, press_elapsed);
+    arc.door_arc(lever, swing_elapsed, pose, twist);
     swung = pose.position - arc.door().grasp_position(lever.progress, Scalar(0));
     swung_rate = twist.template head<3>() -
                  arc.door().grasp_twist(lever.progress, Scalar(0), lever.rate, Scalar(0)).template head<3>();
+  }
+
+  // The lever's angle and rate: the press's own timing, or once the latch has let go with
+  // lever_release enabled, the release's profile.
+  detail::MinimumJerk<Scalar> lever_at(const DoorTrajectory<Scalar>& arc,
+                                       Scalar press_elapsed) const noexcept {
+    if (lever_release_.begun()) return lever_release_.profile(time_);
+    return arc.lever_profile(press_elapsed);
   }
 
   // The blend from the present swing onto the re-planned one (the EE reference and the base's share
@@ -475,6 +493,7 @@ class DoorSequencer {
   bool replanning_ = false;
   Scalar replan_start_ = Scalar(0);
   Scalar replan_duration_ = Scalar(1);
+  LeverRelease<Scalar> lever_release_;
 
   Pose<Scalar> ee_pose_;
   Twist<Scalar> ee_twist_ = Twist<Scalar>::Zero();

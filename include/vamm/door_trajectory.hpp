@@ -144,7 +144,16 @@ class DoorTrajectory {
     if (!valid()) return fail(twist, Status::InvalidConfiguration);
     if (!std::isfinite(press_elapsed) || !std::isfinite(swing_elapsed))
       return fail(twist, Status::NonFiniteInput);
-    const detail::MinimumJerk<Scalar> lever = lever_profile(press_elapsed);
+    return door_arc(lever_profile(press_elapsed), swing_elapsed, pose, twist);
+  }
+
+  // The same arcs with the lever's angle and rate given instead of the press's timing (a LeverRelease
+  // profile after the latch has let go).
+  Status door_arc(const detail::MinimumJerk<Scalar>& lever, Scalar swing_elapsed, Pose<Scalar>& pose,
+                  Twist<Scalar>& twist) const noexcept {
+    if (!valid()) return fail(twist, Status::InvalidConfiguration);
+    if (!std::isfinite(lever.progress) || !std::isfinite(lever.rate) || !std::isfinite(swing_elapsed))
+      return fail(twist, Status::NonFiniteInput);
     const detail::MinimumJerk<Scalar> swing = door_profile(swing_elapsed);
     pose = door_.grasp_pose(lever.progress, swing.progress);
     twist = door_.grasp_twist(lever.progress, swing.progress, lever.rate, swing.rate);

@@ -29,4 +29,5 @@
 #include "vamm/door_sequencer.hpp"
 #include "vamm/door_trajectory.hpp"
 #include "vamm/hinge_estimator.hpp"
+#include "vamm/lever_release.hpp"
 #include "vamm/swing_replanner.hpp"

@@ -294,6 +294,81 @@ TEST_CASE("door sequencer: a bad re-plan changes nothing", "[door_sequencer]") {
   CHECK((sequencer.ee_pose().position - before.position).norm() < 1e-3);
 }
 
+TEST_CASE("door sequencer: lever_release stops the press at the latch and turns the lever back once clear",
+          "[door_sequencer]") {
+  vamm::DoorSequencerParameters<double> p;
+  p.lever_release.enabled = true;
+  const vamm::LeverReleaseParameters<double>& release = p.lever_release;
+  Sequencer sequencer{vamm::Door<double>(), p};
+  REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  struct Angles {
+    double t, lever, door;
+    Phase phase;
+  };
+  std::vector<Angles> angles;
+  angles.reserve(60000);
+  const auto record = [&](const Sequencer& s) {
+    angles.push_back({s.time(), s.lever_reference(), s.door_reference(), s.phase()});
+    return ideal_events(s);
+  };
+  const std::vector<Sample> log = run(sequencer, record, 120.0);
+  REQUIRE(sequencer.phase() == Phase::Done);
+  // The latch lets go (E starts) with the minimum-jerk press at phi = throw s(tau) and rate
+  // v = throw 30 tau^2 (1 - tau)^2 / T; the stop phi' = v (1 - t / T_s)^2 then adds v T_s / 3.
+  const double press = p.trajectory.press_duration;
+  const double e_start = first_time(log, Phase::Push);
+  const double tau = (e_start - first_time(log, Phase::Press)) / press;
+  CHECK(tau * press == Approx(release_time(press)).margin(2 * kDt));
+  const double at_release = kPi / 4 * tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+  const double rate = kPi / 4 * 30 * tau * tau * (1 - tau) * (1 - tau) / press;
+  const double held = at_release + rate * release.stop_duration / 3;
+  const double release_angle = 35.0 * kPi / 180;
+  // Still continuous, and the twists still the poses' derivatives (as above). The stop's deceleration,
+  // 2 v / T_s at its start, is the steepest the references take: each cycle's change of the twist stays
+  // within it times dt (the grasp point's linear share, r = 0.10 m, adds a hundredth in the norm).
+  const Continuity worst = continuity(log);
+  CHECK(worst.jump < 1.01 * std::hypot(1.0, 0.1) * 2 * rate / release.stop_duration * kDt);
+  CHECK(worst.mismatch < 1e-5);
+
+  double largest = 0.0, least_while_latched = 1e9, return_start = -1.0;
+  for (std::size_t k = 1; k < angles.size(); ++k) {
+    const Angles& a = angles[k];
+    if (a.t < e_start - kDt / 2) continue;
+    largest = std::max(largest, a.lever);
+    if (a.door < release.clear_door_angle) least_while_latched = std::min(least_while_latched, a.lever);
+    if (return_start < 0 && a.lever < angles[k - 1].lever - 1e-12) return_start = angles[k - 1].t;
+  }
+  CHECK(largest == Approx(held).margin(1e-9));
+  CHECK(largest < kPi / 4 - 0.05);  // short of the plan's throw
+  // Held past the release angle until the bolt is clear: the latch cannot catch again.
+  CHECK(least_while_latched >= release_angle - 1e-9);
+  // The return starts on the first cycle with the door past the clear angle, the swing's minimum-jerk
+  // progress reaching clear / swing (bisection as in release_time).
+  const double swing = p.trajectory.swing_angle;
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 60; ++i) {
+    const double u = 0.5 * (lo + hi);
+    (u * u * u * (10 - 15 * u + 6 * u * u) < release.clear_door_angle / swing ? lo : hi) = u;
+  }
+  CHECK(return_start == Approx(e_start + hi * p.trajectory.swing_duration).margin(2 * kDt));
+  // At rest at rest_angle from return_duration on, and the task ends on the door's pose for it.
+  for (const Angles& a : angles)
+    if (a.t > return_start + release.return_duration + kDt) CHECK(a.lever == Approx(release.rest_angle));
+  const vamm::Door<double> door;
+  CHECK((log.back().ee.position - door.grasp_position(release.rest_angle, swing)).norm() < 1e-9);
+  CHECK(vamm::quat_log(vamm::error_quaternion(log.back().ee.orientation,
+                                              door.grasp_orientation(release.rest_angle, swing)))
+            .norm() < 1e-9);
+
+  vamm::DoorSequencerParameters<double> bad;
+  bad.lever_release.rest_angle = -0.1;
+  CHECK(std::string(bad.validate().field) == "lever_release.rest_angle");
+  CHECK_THROWS_WITH(Sequencer(vamm::Door<double>(), bad), Catch::Contains("lever_release.rest_angle"));
+  bad = vamm::DoorSequencerParameters<double>();
+  bad.lever_release.stop_duration = 0.0;
+  CHECK(std::string(bad.validate().field) == "lever_release.stop_duration");
+}
+
 TEST_CASE("door sequencer: timeouts", "[door_sequencer]") {
   const auto no_grasp = [](const Sequencer&) { return vamm::DoorEvents{}; };
   Sequencer sequencer{vamm::Door<double>()};

@@ -256,6 +256,12 @@ TEST_CASE("door trajectory: bad inputs and configurations", "[door_trajectory]")
   Twist twist = Twist::Ones();
   CHECK(trajectory.door_arc(std::nan(""), 0.0, pose, twist) == vamm::Status::NonFiniteInput);
   CHECK(twist.norm() == 0.0);
+  // A lever profile given directly (LeverRelease's) is checked alike.
+  vamm::detail::MinimumJerk<double> lever;
+  lever.rate = std::nan("");
+  twist.setOnes();
+  CHECK(trajectory.door_arc(lever, 0.0, pose, twist) == vamm::Status::NonFiniteInput);
+  CHECK(twist.norm() == 0.0);
   vamm::DoorTrajectoryParameters<double> p;
   p.swing_angle = 2.0;  // past the 100 deg door stop
   CHECK_THROWS_WITH(Trajectory(vamm::Door<double>(), p), Catch::Contains("swing_angle"));

@@ -284,3 +284,70 @@ def test_sequencer_validation_names_the_field():
     bad.latch_release = 1.2
     with pytest.raises(ValueError, match="latch_release"):
         vamm.Door(bad)
+
+
+def test_lever_release_profile_against_its_closed_form():
+    """The stop phi' = v (1 - t / T)^2 integrated here (phi = phi_r + v T / 3 (1 - (1 - t / T)^3)), then
+    the minimum-jerk return to rest_angle, checked at sample times and by central differences."""
+    parameters = vamm.LeverReleaseParameters()
+    release = vamm.LeverRelease(parameters)
+    assert not release.begun
+    t0, angle, rate, stop = 10.0, 0.62, 0.4, parameters.stop_duration
+    release.begin(t0, angle, rate)
+    release.begin(t0 + 0.1, 0.0, 0.0)  # once begun, later calls change nothing
+    for t in (0.0, 0.1, 0.2, stop, 0.5):
+        left = max(1.0 - t / stop, 0.0)
+        phi, phi_rate, _ = release.profile(t0 + t)
+        assert phi == pytest.approx(angle + rate * stop / 3.0 * (1.0 - left**3), abs=1e-12)
+        assert phi_rate == pytest.approx(rate * left**2, abs=1e-12)
+    h = 1e-6
+    for t in (0.05, 0.2):
+        ahead, behind = release.profile(t0 + t + h)[0], release.profile(t0 + t - h)[0]
+        assert (ahead - behind) / (2 * h) == pytest.approx(release.profile(t0 + t)[1], rel=1e-6)
+    assert release.held_angle == pytest.approx(angle + rate * stop / 3.0)
+    release.update(t0 + 1.0, parameters.clear_door_angle * 0.5)  # the door not yet clear: held
+    assert not release.returning
+    release.update(t0 + 1.0, parameters.clear_door_angle)
+    assert release.returning
+    duration, held = parameters.return_duration, release.held_angle
+    for u in (0.25, 0.5, 0.75):
+        s = u**3 * (10 - 15 * u + 6 * u * u)
+        assert release.profile(t0 + 1.0 + u * duration)[0] == pytest.approx(
+            held + (parameters.rest_angle - held) * s, abs=1e-12)
+    assert release.profile(t0 + 1.0 + duration + 1.0)[:2] == pytest.approx((parameters.rest_angle, 0.0))
+
+
+def test_sequencer_with_lever_release_lets_the_lever_go_once_the_door_is_clear():
+    door = vamm.Door()
+    parameters = vamm.DoorSequencerParameters()
+    release = parameters.lever_release
+    release.enabled = True
+    parameters.lever_release = release
+    sequencer = vamm.DoorSequencer(door, parameters)
+    ee_orientation = np.array([math.sqrt(0.5), 0.0, math.sqrt(0.5), 0.0])
+    assert sequencer.plan([0.738, -0.025, 1.195], ee_orientation, [0.0, 0.0, 0.0]) == vamm.PlanStatus.OK
+    grasp_point = door.grasp_position(0.0, 0.0)
+    levers, doors = [], []
+    while not sequencer.finished and sequencer.time < 120.0:
+        engaged = np.linalg.norm(sequencer.ee_position - grasp_point) < 0.01
+        released = door.lever_past_release(sequencer.lever_reference)
+        assert sequencer.update(1e-3, engaged, released) == vamm.Status.OK
+        if sequencer.phase in (vamm.DoorPhase.PUSH, vamm.DoorPhase.DONE):
+            levers.append(sequencer.lever_reference)
+            doors.append(sequencer.door_reference)
+    assert sequencer.phase == vamm.DoorPhase.DONE
+    levers, doors = np.array(levers), np.array(doors)
+    # Pressed no further than a little past the latch's release, held there until the door is clear,
+    # then back to rest: the task ends on the door's pose for the lever at rest.
+    assert levers.max() < door.parameters.lever_throw - 0.05
+    assert levers[doors < release.clear_door_angle].min() >= door.parameters.latch_release - 1e-9
+    assert levers[-1] == pytest.approx(release.rest_angle)
+    swing = parameters.trajectory.swing_angle
+    at_rest = door.grasp_position(release.rest_angle, swing)
+    np.testing.assert_allclose(sequencer.ee_position, at_rest, atol=1e-9)
+    bad = vamm.DoorSequencerParameters()
+    wrong = bad.lever_release
+    wrong.return_duration = 0.0
+    bad.lever_release = wrong
+    with pytest.raises(ValueError, match="lever_release.return_duration"):
+        vamm.DoorSequencer(door, bad)

@@ -54,6 +54,7 @@ def cpp_config(cfg, index, seed, law):
     sequencer.trajectory = trajectory
     sequencer.base_follow_fraction = dc["base_follow_fraction"]
     sequencer.grasp_attempts = dc["grasp_attempts"]
+    sequencer.lever_release = door.lever_release(dc)
     config.sequencer = sequencer
     config.law = {"fixed": vsim.DoorTrialLaw.FIXED, "variable": vsim.DoorTrialLaw.VARIABLE,
                   "energy_tank": vsim.DoorTrialLaw.TANK}[law]
@@ -243,6 +244,25 @@ def test_the_arm_conditioning_level_raises_sigma_min_alike_in_both_trials(trials
     assert cpp_metrics["min_arm_sigma_de"] == pytest.approx(python["metrics"]["min_arm_sigma_de"],
                                                             rel=PEAK_RELATIVE_TOLERANCE)
     assert python["metrics"]["min_arm_sigma_de"] > 1.02 * trials[2]["metrics"]["min_arm_sigma_de"]
+
+
+def test_the_lever_release_lets_the_lever_go_alike_in_both_trials(trials):
+    """door.lever_release (vamm.LeverReleaseParameters) reaches the sequencer in both loops alike: the
+    lever, held at 0.7 rad through E in the plain trial, ends E near the release's 0.25 rad rest, and the
+    mean torque the tool holds about the lever axis in E falls with the spring (0.53 -> 0.36 N m in this
+    trial), without the trial failing or the two loops parting."""
+    cfg = copy.deepcopy(experiment_config.CONFIG)
+    cfg["door"]["lever_release"] = True
+    _, cpp, python = both_trials(cfg, SEED)
+    cpp_metrics = door.metrics(as_door_log(cpp, cfg), cfg)
+    assert python["success"] and cpp["success"]
+    for key in ("peak_ee_torque_nm", "push_torque_lever_axis_nm"):
+        assert cpp_metrics[key] == pytest.approx(python["metrics"][key], rel=PEAK_RELATIVE_TOLERANCE), key
+    plain = trials[2]
+    assert plain["log"]["lever"][-1, 0] > 0.6
+    assert python["log"]["lever"][-1, 0] < 0.35
+    held = python["metrics"]["push_torque_lever_axis_nm"]
+    assert held < 0.8 * plain["metrics"]["push_torque_lever_axis_nm"]
 
 
 def test_with_a_single_grasp_attempt_the_miss_aborts_the_trial():

@@ -70,6 +70,19 @@ def arm_conditioning(dc):
     return vamm.ArmConditioning(gain=dc["arm_conditioning_gain"], damping=dc["arm_conditioning_damping"])
 
 
+def lever_release(dc):
+    """The sequencer's vamm.LeverReleaseParameters from the [door] section (off unless lever_release)."""
+    import vamm
+
+    release = vamm.LeverReleaseParameters()
+    release.enabled = bool(dc["lever_release"])
+    release.stop_duration = dc["lever_release_stop_s"]
+    release.clear_door_angle = np.radians(dc["lever_release_clear_deg"])
+    release.rest_angle = dc["lever_release_rest_rad"]
+    release.return_duration = dc["lever_release_return_s"]
+    return release
+
+
 def _set_fields(target, overrides, what, path=""):
     """target with the fields that overrides names set, nested as target's own fields are (e.g.
     {"rotational": {"b_min": 2.5}}); an unknown name raises ValueError naming it, after `what`."""
@@ -179,6 +192,7 @@ def prepare(spec):
     parameters.trajectory = trajectory
     parameters.base_follow_fraction = dc["base_follow_fraction"]
     parameters.grasp_attempts = dc["grasp_attempts"]
+    parameters.lever_release = lever_release(dc)
     sequencer = vamm.DoorSequencer(planned_door, parameters)
     replanner = None
     if dc["replan_swing"]:
