@@ -24,11 +24,11 @@ namespace vamm {
 template <typename Scalar_>
 struct LeverReleaseParameters {
   using Scalar = Scalar_;
-  bool enabled = false;                            // off: the lever stays at the plan's throw through E
-  Scalar stop_duration = Scalar(0.3);              // the press's deceleration after the latch lets go [s]
+  bool enabled = false;                             // off: the lever stays at the plan's throw through E
+  Scalar stop_duration = Scalar(0.3);               // the press's deceleration after the latch lets go [s]
   Scalar clear_door_angle = Scalar(0.03490658504);  // 2 deg: the bolt off the strike [rad]
-  Scalar rest_angle = Scalar(0.25);                // where the lever returns to, clear of its stop [rad]
-  Scalar return_duration = Scalar(1.5);            // [s]
+  Scalar rest_angle = Scalar(0.25);                 // where the lever returns to, clear of its stop [rad]
+  Scalar return_duration = Scalar(1.5);             // [s]
 
   Validation validate() const noexcept {
     if (!positive(stop_duration))
