@@ -78,17 +78,22 @@ double first_time(const std::vector<Sample>& log, Phase phase) {
   return -1.0;
 }
 
-// The time into the press at which a minimum-jerk lever profile reaches the release angle, by
-// bisection on s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5.
-double release_time(double press_duration) {
-  const double target = 35.0 / 45.0;
+// The minimum-jerk progress s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, written out here.
+double minimum_jerk_progress(double tau) { return tau * tau * tau * (10 - 15 * tau + 6 * tau * tau); }
+
+// The time into a minimum-jerk move of the given duration at which its progress reaches fraction, by
+// bisection.
+double minimum_jerk_time(double fraction, double duration) {
   double lo = 0.0, hi = 1.0;
   for (int i = 0; i < 60; ++i) {
     const double tau = 0.5 * (lo + hi);
-    (tau * tau * tau * (10 - 15 * tau + 6 * tau * tau) < target ? lo : hi) = tau;
+    (minimum_jerk_progress(tau) < fraction ? lo : hi) = tau;
   }
-  return lo * press_duration;
+  return lo * duration;
 }
+
+// The time into the press at which the lever profile reaches the release angle.
+double release_time(double press_duration) { return minimum_jerk_time(35.0 / 45.0, press_duration); }
 
 // Consecutive references: the largest change of the twists between cycles (a jump would be of the
 // order of the speeds, 0.01-0.3 m/s; smooth references change by acceleration times dt), and the largest
@@ -319,7 +324,7 @@ TEST_CASE("door sequencer: lever_release stops the press at the latch and turns 
   const double e_start = first_time(log, Phase::Push);
   const double tau = (e_start - first_time(log, Phase::Press)) / press;
   CHECK(tau * press == Approx(release_time(press)).margin(2 * kDt));
-  const double at_release = kPi / 4 * tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+  const double at_release = kPi / 4 * minimum_jerk_progress(tau);
   const double rate = kPi / 4 * 30 * tau * tau * (1 - tau) * (1 - tau) / press;
   const double held = at_release + rate * release.stop_duration / 3;
   const double release_angle = 35.0 * kPi / 180;
@@ -343,14 +348,10 @@ TEST_CASE("door sequencer: lever_release stops the press at the latch and turns 
   // Held past the release angle until the bolt is clear: the latch cannot catch again.
   CHECK(least_while_latched >= release_angle - 1e-9);
   // The return starts on the first cycle with the door past the clear angle, the swing's minimum-jerk
-  // progress reaching clear / swing (bisection as in release_time).
+  // progress reaching clear / swing.
   const double swing = p.trajectory.swing_angle;
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 60; ++i) {
-    const double u = 0.5 * (lo + hi);
-    (u * u * u * (10 - 15 * u + 6 * u * u) < release.clear_door_angle / swing ? lo : hi) = u;
-  }
-  CHECK(return_start == Approx(e_start + hi * p.trajectory.swing_duration).margin(2 * kDt));
+  const double clear_time = minimum_jerk_time(release.clear_door_angle / swing, p.trajectory.swing_duration);
+  CHECK(return_start == Approx(e_start + clear_time).margin(2 * kDt));
   // At rest at rest_angle from return_duration on, and the task ends on the door's pose for it.
   for (const Angles& a : angles)
     if (a.t > return_start + release.return_duration + kDt) CHECK(a.lever == Approx(release.rest_angle));
