@@ -301,10 +301,12 @@ void bind_sequencer(py::module_& m) {
             detail::MinimumJerk<double> pressed;
             pressed.progress = angle;
             pressed.rate = rate;
-            r.begin(time, pressed);
+            return r.begin(time, pressed);
           },
-          py::arg("time"), py::arg("angle"), py::arg("rate"), "the latch let go at time, the lever at angle")
-      .def("update", &R::update, py::arg("time"), py::arg("door_reference"))
+          py::arg("time"), py::arg("angle"), py::arg("rate"),
+          "the latch let go at time, the lever at angle; Status.NON_FINITE_INPUT (not begun) on NaN/Inf")
+      .def("update", &R::update, py::arg("time"), py::arg("door_reference"),
+           "starts the return once due; Status.NON_FINITE_INPUT (nothing changes) on NaN/Inf")
       .def("reset", &R::reset)
       .def(
           "profile",

@@ -27,11 +27,6 @@ Eigen::Matrix<Scalar_, 3, 3> kinematics_planar_rotation(const Eigen::MatrixBase<
   return rotation;
 }
 
-template <typename Scalar_>
-bool kinematics_positive(Scalar_ value) noexcept {
-  return std::isfinite(value) && value > Scalar_(0);
-}
-
 }  // namespace detail
 
 // Four mecanum wheels: 1 front-left at (+lx, +ly), 2 front-right, 3 rear-right, 4 rear-left, roller
@@ -55,7 +50,7 @@ class MecanumBase {
   }
 
   Validation validate() const noexcept {
-    if (!detail::kinematics_positive(wheel_radius_))
+    if (!detail::finite_positive(wheel_radius_))
       return Validation::failure("wheel_radius", double(wheel_radius_), "must be finite and > 0");
     if (!std::isfinite(half_length_) || half_length_ < Scalar(0))
       return Validation::failure("half_length", double(half_length_), "must be finite and >= 0");
@@ -129,9 +124,9 @@ class DifferentialDriveBase {
   }
 
   Validation validate() const noexcept {
-    if (!detail::kinematics_positive(wheel_radius_))
+    if (!detail::finite_positive(wheel_radius_))
       return Validation::failure("wheel_radius", double(wheel_radius_), "must be finite and > 0");
-    if (!detail::kinematics_positive(half_track_))
+    if (!detail::finite_positive(half_track_))
       return Validation::failure("half_track", double(half_track_), "must be finite and > 0");
     return {};
   }

@@ -45,8 +45,9 @@ struct DoorParameters {
   Validation validate() const noexcept {
     if (!hinge_position.allFinite()) return Validation::failure("hinge_position", 0.0, "must be finite");
     if (!std::isfinite(yaw)) return Validation::failure("yaw", double(yaw), "must be finite");
-    if (!positive(panel_width)) return Validation::failure("panel_width", double(panel_width), "must be > 0");
-    if (!positive(grasp_radius))
+    if (!detail::finite_positive(panel_width))
+      return Validation::failure("panel_width", double(panel_width), "must be > 0");
+    if (!detail::finite_positive(grasp_radius))
       return Validation::failure("grasp_radius", double(grasp_radius), "must be > 0");
     // The lever arm points toward the hinge: its grasp point must stay on the panel's side of the axis.
     if (!(lever_axis_distance > grasp_radius) || !(lever_axis_distance <= panel_width))
@@ -56,11 +57,11 @@ struct DoorParameters {
       return Validation::failure("lever_height", double(lever_height), "must exceed grasp_radius");
     if (!(handle_standoff >= Scalar(0)) || !std::isfinite(handle_standoff))
       return Validation::failure("handle_standoff", double(handle_standoff), "must be finite and >= 0");
-    if (!positive(lever_throw) || !(lever_throw <= Scalar(kHalfPi)))
+    if (!detail::finite_positive(lever_throw) || !(lever_throw <= Scalar(kHalfPi)))
       return Validation::failure("lever_throw", double(lever_throw), "must lie in (0, pi/2]");
-    if (!positive(latch_release) || !(latch_release <= lever_throw))
+    if (!detail::finite_positive(latch_release) || !(latch_release <= lever_throw))
       return Validation::failure("latch_release", double(latch_release), "must lie in (0, lever_throw]");
-    if (!positive(opening_limit) || !(opening_limit <= Scalar(kPi)))
+    if (!detail::finite_positive(opening_limit) || !(opening_limit <= Scalar(kPi)))
       return Validation::failure("opening_limit", double(opening_limit), "must lie in (0, pi]");
     return Validation{};
   }
@@ -68,7 +69,6 @@ struct DoorParameters {
  private:
   static constexpr double kPi = 3.141592653589793;
   static constexpr double kHalfPi = 1.5707963267948966;
-  static bool positive(Scalar value) noexcept { return std::isfinite(value) && value > Scalar(0); }
 };
 
 template <typename Scalar_>

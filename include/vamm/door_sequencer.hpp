@@ -318,7 +318,9 @@ class DoorSequencer {
         (latch_seen_ || press_elapsed >= press_duration + parameters_.release_timeout)) {
       enter(DoorPhase::Push, time_);
       swing_start_ = time_;
-      if (parameters_.lever_release.enabled) lever_release_.begin(time_, swing_.lever_profile(press_elapsed));
+      // The sequencer's clock and the press's profile are finite (update() refuses a non-finite dt).
+      if (parameters_.lever_release.enabled)
+        (void)lever_release_.begin(time_, swing_.lever_profile(press_elapsed));
     }
     if (phase_ == DoorPhase::Push && time_ - swing_start_ >= parameters_.trajectory.swing_duration &&
         press_elapsed >= press_duration)
@@ -412,7 +414,7 @@ class DoorSequencer {
     const bool swinging = phase_ == DoorPhase::Push || phase_ == DoorPhase::Done;
     const Scalar swing_elapsed = swinging ? time_ - swing_start_ : Scalar(-1);
     door_reference_ = trajectory_.door_profile(swing_elapsed).progress;
-    lever_release_.update(time_, door_reference_);
+    (void)lever_release_.update(time_, door_reference_);  // finite, as begin()'s inputs
     lever_reference_ = lever_at(trajectory_, press_elapsed).progress;
     Vector3 swung, swung_rate;
     arc_on(swing_, press_elapsed, swing_elapsed, ee_pose_, ee_twist_, swung, swung_rate);

@@ -69,18 +69,16 @@ struct DoorTrajectoryParameters {
   Validation validate() const noexcept {
     if (!(pregrasp_distance >= Scalar(0)) || !std::isfinite(pregrasp_distance))
       return Validation::failure("pregrasp_distance", double(pregrasp_distance), "must be finite and >= 0");
-    if (!positive(insert_duration))
+    if (!detail::finite_positive(insert_duration))
       return Validation::failure("insert_duration", double(insert_duration), "must be > 0");
-    if (!positive(press_duration))
+    if (!detail::finite_positive(press_duration))
       return Validation::failure("press_duration", double(press_duration), "must be > 0");
-    if (!positive(swing_angle)) return Validation::failure("swing_angle", double(swing_angle), "must be > 0");
-    if (!positive(swing_duration))
+    if (!detail::finite_positive(swing_angle))
+      return Validation::failure("swing_angle", double(swing_angle), "must be > 0");
+    if (!detail::finite_positive(swing_duration))
       return Validation::failure("swing_duration", double(swing_duration), "must be > 0");
     return Validation{};
   }
-
- private:
-  static bool positive(Scalar value) noexcept { return std::isfinite(value) && value > Scalar(0); }
 };
 
 template <typename Scalar_>

@@ -2,6 +2,8 @@
 // Configuration errors. Validation is a function returning a Validation, usable without exceptions
 // (firmware builds with -fno-exceptions); where exceptions exist, constructors turn a failed
 // Validation into vamm::Error (a std::invalid_argument, so Python sees ValueError).
+#include <cmath>
+
 #if defined(__cpp_exceptions)
 #include <stdexcept>
 #include <string>
@@ -23,6 +25,16 @@ struct Validation {
     return Validation{field_name, why, bad_value};
   }
 };
+
+namespace detail {
+
+// The commonest validation test: finite and strictly positive (NaN fails it, as every comparison does).
+template <typename Scalar>
+bool finite_positive(Scalar value) noexcept {
+  return std::isfinite(value) && value > Scalar(0);
+}
+
+}  // namespace detail
 
 #if defined(__cpp_exceptions)
 class Error : public std::invalid_argument {

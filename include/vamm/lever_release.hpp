@@ -18,6 +18,7 @@
 
 #include "vamm/detail/minimum_jerk.hpp"
 #include "vamm/error.hpp"
+#include "vamm/status.hpp"
 
 namespace vamm {
 
@@ -31,7 +32,7 @@ struct LeverReleaseParameters {
   Scalar return_duration = Scalar(1.5);             // [s]
 
   Validation validate() const noexcept {
-    if (!positive(stop_duration))
+    if (!detail::finite_positive(stop_duration))
       return Validation::failure("lever_release.stop_duration", double(stop_duration),
                                  "must be finite and > 0");
     if (!(clear_door_angle >= Scalar(0)) || !std::isfinite(clear_door_angle))
@@ -40,14 +41,11 @@ struct LeverReleaseParameters {
     if (!(rest_angle >= Scalar(0)) || !std::isfinite(rest_angle))
       return Validation::failure("lever_release.rest_angle", double(rest_angle),
                                  "must be finite and >= 0");
-    if (!positive(return_duration))
+    if (!detail::finite_positive(return_duration))
       return Validation::failure("lever_release.return_duration", double(return_duration),
                                  "must be finite and > 0");
     return Validation{};
   }
-
- private:
-  static bool positive(Scalar value) noexcept { return std::isfinite(value) && value > Scalar(0); }
 };
 
 // The lever reference's profile after the latch lets go: begin() at that instant, update() every
@@ -73,21 +71,31 @@ class LeverRelease {
   }
 
   // The latch let go at time, with the lever reference at pressed (its angle and rate then; a
-  // finished press has rate 0). Once begun, later calls change nothing until reset().
-  void begin(Scalar time, const Profile& pressed) noexcept {
-    if (begun_) return;
+  // finished press has rate 0). Once begun, later calls change nothing until reset(). A non-finite
+  // time, angle or rate is refused (NonFiniteInput) and the release does not begin.
+  Status begin(Scalar time, const Profile& pressed) noexcept {
+    if (!validation_.valid()) return Status::InvalidConfiguration;
+    if (!std::isfinite(time) || !std::isfinite(pressed.progress) || !std::isfinite(pressed.rate))
+      return Status::NonFiniteInput;
+    if (begun_) return Status::Ok;
     begun_ = true;
     start_ = time;
     from_ = pressed.progress;
     rate_ = pressed.rate > Scalar(0) ? pressed.rate : Scalar(0);
+    return Status::Ok;
   }
 
   // Starts the return once the press has stopped and the door reference has passed the clear angle.
-  void update(Scalar time, Scalar door_reference) noexcept {
-    if (!begun_ || returning_) return;
-    if (time - start_ < parameters_.stop_duration || door_reference < parameters_.clear_door_angle) return;
+  // A non-finite time or door reference is refused (NonFiniteInput) and changes nothing.
+  Status update(Scalar time, Scalar door_reference) noexcept {
+    if (!validation_.valid()) return Status::InvalidConfiguration;
+    if (!std::isfinite(time) || !std::isfinite(door_reference)) return Status::NonFiniteInput;
+    if (!begun_ || returning_) return Status::Ok;
+    if (time - start_ < parameters_.stop_duration || door_reference < parameters_.clear_door_angle)
+      return Status::Ok;
     returning_ = true;
     return_start_ = time;
+    return Status::Ok;
   }
 
   bool begun() const noexcept { return begun_; }

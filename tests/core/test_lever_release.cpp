@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "vamm/lever_release.hpp"
@@ -77,6 +78,19 @@ TEST_CASE("lever release: a finished press holds where it is; bad parameters are
   p = vamm::LeverReleaseParameters<double>();
   p.return_duration = -1.0;
   CHECK(std::string(p.validate().field) == "lever_release.return_duration");
+  // Non-finite input is refused and changes nothing: the release does not begin on a NaN rate, and once
+  // begun a NaN door reference or time does not start the return.
+  Release guarded;
+  CHECK(guarded.begin(1.0, pressed(0.62, std::nan(""))) == vamm::Status::NonFiniteInput);
+  const double infinite = std::numeric_limits<double>::infinity();
+  CHECK(guarded.begin(infinite, pressed(0.62, 0.4)) == vamm::Status::NonFiniteInput);
+  CHECK_FALSE(guarded.begun());
+  REQUIRE(guarded.begin(1.0, pressed(0.62, 0.4)) == vamm::Status::Ok);
+  CHECK(guarded.update(9.0, std::nan("")) == vamm::Status::NonFiniteInput);
+  CHECK(guarded.update(std::nan(""), 1.0) == vamm::Status::NonFiniteInput);
+  CHECK_FALSE(guarded.returning());
+  CHECK(guarded.update(9.0, 1.0) == vamm::Status::Ok);
+  CHECK(guarded.returning());
   // float: the same profile to single precision.
   vamm::LeverRelease<float> single;
   single.begin(0.0f, vamm::detail::MinimumJerk<float>{0.62f, 0.4f, 0.0f});

@@ -317,6 +317,16 @@ def test_lever_release_profile_against_its_closed_form():
     assert release.profile(t0 + 1.0 + duration + 1.0)[:2] == pytest.approx((parameters.rest_angle, 0.0))
 
 
+def test_lever_release_refuses_non_finite_input_and_changes_nothing():
+    release = vamm.LeverRelease()
+    assert release.begin(1.0, 0.62, math.nan) == vamm.Status.NON_FINITE_INPUT
+    assert not release.begun
+    assert release.begin(1.0, 0.62, 0.4) == vamm.Status.OK
+    assert release.update(9.0, math.inf) == vamm.Status.NON_FINITE_INPUT
+    assert not release.returning
+    assert release.update(9.0, 1.0) == vamm.Status.OK and release.returning
+
+
 def test_sequencer_with_lever_release_lets_the_lever_go_once_the_door_is_clear():
     door = vamm.Door()
     parameters = vamm.DoorSequencerParameters()

@@ -125,28 +125,26 @@ struct DoorTrialConfig {
       if (!mapped_obstacles[i].is_valid())
         return Validation::failure("mapped_obstacles", double(i),
                                    "box (index given) needs a finite centre and half extents > 0");
-    if (!positive(ee_tracking_gain))
+    if (!vamm::detail::finite_positive(ee_tracking_gain))
       return Validation::failure("ee_tracking_gain", ee_tracking_gain, "must be finite and > 0");
-    if (!positive(base_tracking_gain))
+    if (!vamm::detail::finite_positive(base_tracking_gain))
       return Validation::failure("base_tracking_gain", base_tracking_gain, "must be finite and > 0");
-    if (!positive(wheel_rim_speed_limit))
+    if (!vamm::detail::finite_positive(wheel_rim_speed_limit))
       return Validation::failure("wheel_rim_speed_limit", wheel_rim_speed_limit, "must be finite and > 0");
     if (!std::isfinite(base_hinge_offset))
       return Validation::failure("base_hinge_offset", base_hinge_offset, "must be finite");
     if (!(tare_duration >= 0.0) || !std::isfinite(tare_duration))
       return Validation::failure("tare_duration", tare_duration, "must be finite and >= 0");
-    if (!positive(duration_limit))
+    if (!vamm::detail::finite_positive(duration_limit))
       return Validation::failure("duration_limit", duration_limit, "must be finite and > 0");
-    if (!positive(success_door_angle) || !(success_door_angle <= planned_door.opening_limit))
+    if (!vamm::detail::finite_positive(success_door_angle) ||
+        !(success_door_angle <= planned_door.opening_limit))
       return Validation::failure("success_door_angle", success_door_angle, "must lie in (0, opening_limit]");
     if (!start.allFinite()) return Validation::failure("start", 0.0, "must be finite");
     const Validation conditioning = arm_conditioning.validate();
     if (!conditioning.valid()) return conditioning;
     return replan.validate();
   }
-
- private:
-  static bool positive(double value) noexcept { return std::isfinite(value) && value > 0.0; }
 };
 
 // The door scene with one box standing on the floor (the true box; the config holds its map).
