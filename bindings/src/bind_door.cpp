@@ -384,6 +384,8 @@ void bind_sequencer(py::module_& m) {
       .def_property_readonly("base_rate", [](const S& s) -> Vec3 { return s.base_rate(); })
       .def_property_readonly("lever_reference", &S::lever_reference)
       .def_property_readonly("door_reference", &S::door_reference)
+      .def_property_readonly("lever_settled", &S::lever_settled,
+                             "the lever reference stands still for the rest of the task")
       .def_property_readonly("base_goal", [](const S& s) -> Vec2 { return s.base_goal(); })
       .def("nominal_duration", &S::nominal_duration, py::arg("phase"))
       .def_property_readonly("base_path", &S::base_path, py::return_value_policy::reference_internal)

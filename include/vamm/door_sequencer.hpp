@@ -253,6 +253,14 @@ class DoorSequencer {
   // The planned lever and door angles behind the present reference (zero before D).
   Scalar lever_reference() const noexcept { return lever_reference_; }
   Scalar door_reference() const noexcept { return door_reference_; }
+  // Whether the lever reference stands still for the rest of the task: the press at its throw with the
+  // lever held, or the release's return over (lever_release). False before D and while the lever turns.
+  bool lever_settled() const noexcept {
+    if (phase_ < DoorPhase::Press) return false;
+    if (lever_release_.begun()) return lever_release_.returned(time_);
+    if (parameters_.lever_release.enabled) return false;  // D: pressing until the latch lets go
+    return time_ - press_start_ >= parameters_.trajectory.press_duration;
+  }
 
   // The planned length of a phase; for the event-driven C, D and E the length when events come on time.
   Scalar nominal_duration(DoorPhase phase) const noexcept {

@@ -100,6 +100,10 @@ class LeverRelease {
 
   bool begun() const noexcept { return begun_; }
   bool returning() const noexcept { return returning_; }
+  // The return is over by time: the lever reference stands at rest_angle from then on.
+  bool returned(Scalar time) const noexcept {
+    return returning_ && time - return_start_ >= parameters_.return_duration;
+  }
   // Where the stopped press holds the lever: v T / 3 past the angle at which the latch let go.
   Scalar held_angle() const noexcept { return from_ + rate_ * parameters_.stop_duration / Scalar(3); }
 

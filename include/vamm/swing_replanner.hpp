@@ -8,9 +8,13 @@
 // point it implies (Door::lever_axis_point_held: a point on the panel, on a circle about the hinge
 // whatever the lever does, where the grasp point spirals as the lever keeps turning) and fits the circle
 // (HingeEstimator). The first cycle's point is the door's closed pose in the plan (the swing starts at
-// door angle 0). When the fit is ready, the estimate is re-anchored on the fitted hinge and that point
-// (door_about_hinge), and the sequencer's swing re-planned about it (DoorSequencer::replan_swing),
-// blended in over blend_duration. Once per task: later samples refine the fit by millimetres, against
+// door angle 0). The fit takes only the cycles once the lever reference stands still for good
+// (DoorSequencer::lever_settled): the implied point is exact only for a grip at the plan's grasp radius,
+// and a grip d off it along the bar moves the point by d times the lever's turn. With the lever let go
+// (lever_release) that turn is 0.4 rad early in E; a few millimetres of such points over the first
+// degrees of the swing put the fitted centre centimetres off. When the fit is ready, the estimate is
+// re-anchored on the fitted hinge and that point (door_about_hinge), and the sequencer's swing
+// re-planned about it (DoorSequencer::replan_swing), blended in over blend_duration. Once per task: later samples refine the fit by millimetres, against
 // the centimetres of the first correction.
 //
 // The tool pose is taken in the plan's frame: a caller that carries the sequencer's reference by an
@@ -68,7 +72,11 @@ class SwingReplanner {
     if (sequencer.phase() != DoorPhase::Push || replanned_) return Status::Ok;
     if (!tool.is_finite()) return Status::NonFiniteInput;
     const Vector3 point = estimate_.lever_axis_point_held(tool);
-    if (estimator_.samples() == 0) closed_point_ = point;
+    if (!closed_point_taken_) {
+      closed_point_ = point;
+      closed_point_taken_ = true;
+    }
+    if (!sequencer.lever_settled()) return Status::Ok;
     const Status added = estimator_.add(point.template head<2>());
     if (!ok(added) || !estimator_.ready()) return added;
     replan(sequencer);
@@ -84,6 +92,7 @@ class SwingReplanner {
   Scalar replan_door_angle() const noexcept { return replan_door_angle_; }
   const Vector3& closed_lever_axis_point() const noexcept { return closed_point_; }
   const HingeEstimator<Scalar>& estimator() const noexcept { return estimator_; }
+  const Door<Scalar>& estimate() const noexcept { return estimate_; }  // the door planned from
   const Config& config() const noexcept { return config_; }
 
  private:
@@ -106,6 +115,7 @@ class SwingReplanner {
   Validation validation_;
   HingeEstimator<Scalar> estimator_;
   Vector3 closed_point_ = Vector3::Zero();
+  bool closed_point_taken_ = false;
   bool replanned_ = false;
   PlanStatus replan_status_ = PlanStatus::Ok;
   Scalar replan_door_angle_ = Scalar(0);

@@ -309,11 +309,12 @@ TEST_CASE("door sequencer: lever_release stops the press at the latch and turns 
   struct Angles {
     double t, lever, door;
     Phase phase;
+    bool settled;
   };
   std::vector<Angles> angles;
   angles.reserve(60000);
   const auto record = [&](const Sequencer& s) {
-    angles.push_back({s.time(), s.lever_reference(), s.door_reference(), s.phase()});
+    angles.push_back({s.time(), s.lever_reference(), s.door_reference(), s.phase(), s.lever_settled()});
     return ideal_events(s);
   };
   const std::vector<Sample> log = run(sequencer, record, 120.0);
@@ -355,6 +356,15 @@ TEST_CASE("door sequencer: lever_release stops the press at the latch and turns 
   // At rest at rest_angle from return_duration on, and the task ends on the door's pose for it.
   for (const Angles& a : angles)
     if (a.t > return_start + release.return_duration + kDt) CHECK(a.lever == Approx(release.rest_angle));
+  // lever_settled: false until the return is over, true from then on (the lever reference constant).
+  double settled_from = -1.0;
+  for (const Angles& a : angles)
+    if (a.settled && settled_from < 0) settled_from = a.t;
+  CHECK(settled_from == Approx(return_start + release.return_duration).margin(2 * kDt));
+  for (const Angles& a : angles) {
+    CHECK(a.settled == (a.t >= settled_from));
+    if (a.settled) CHECK(a.lever == Approx(release.rest_angle).margin(1e-12));
+  }
   const vamm::Door<double> door;
   CHECK((log.back().ee.position - door.grasp_position(release.rest_angle, swing)).norm() < 1e-9);
   CHECK(vamm::quat_log(vamm::error_quaternion(log.back().ee.orientation,
@@ -368,6 +378,35 @@ TEST_CASE("door sequencer: lever_release stops the press at the latch and turns 
   bad = vamm::DoorSequencerParameters<double>();
   bad.lever_release.stop_duration = 0.0;
   CHECK(std::string(bad.validate().field) == "lever_release.stop_duration");
+}
+
+TEST_CASE("door sequencer: the held lever settles when the press reaches its throw", "[door_sequencer]") {
+  Sequencer sequencer{vamm::Door<double>()};
+  REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  struct State {
+    double t, lever;
+    Phase phase;
+    bool settled;
+  };
+  std::vector<State> states;
+  states.reserve(60000);
+  const auto record = [&](const Sequencer& s) {
+    states.push_back({s.time(), s.lever_reference(), s.phase(), s.lever_settled()});
+    return ideal_events(s);
+  };
+  const std::vector<Sample> log = run(sequencer, record, 120.0);
+  REQUIRE(sequencer.phase() == Phase::Done);
+  const double press_start = first_time(log, Phase::Press);
+  const double press = sequencer.parameters().trajectory.press_duration;
+  REQUIRE(first_time(log, Phase::Push) < press_start + press);  // the press ends in E
+  for (const State& a : states) {
+    CAPTURE(a.t);
+    if (a.phase < Phase::Press || a.t < press_start + press - kDt / 2) CHECK_FALSE(a.settled);
+    if (a.t > press_start + press + kDt / 2) {
+      CHECK(a.settled);
+      CHECK(a.lever == Approx(kPi / 4).margin(1e-12));  // at the throw for the rest of the task
+    }
+  }
 }
 
 TEST_CASE("door sequencer: timeouts", "[door_sequencer]") {

@@ -40,6 +40,8 @@ struct Outcome {
   Pose end_reference;       // the sequencer's EE reference at the end of the task
   double worst_gap = 0.0;   // the largest distance of the EE reference from the true handle in E [m]
   double final_gap = 0.0;   // that distance at the end
+  double settled_door = -1.0;  // the door reference on the first cycle of E with the lever settled
+  vamm::HingeEstimator<double> every_sample;  // a fit over every cycle of E, the lever settled or not
 };
 
 // A robot holding the handle of the true door: the measured tool pose is the true door's grasp frame at
@@ -60,6 +62,10 @@ Outcome run(Sequencer& sequencer, Replanner* replanner, const vamm::Door<double>
     tool.position += noise_m * Vec3(noise(rng), noise(rng), noise(rng));
     if (replanner != nullptr) REQUIRE(replanner->update(sequencer, tool) == vamm::Status::Ok);
     if (sequencer.phase() == Phase::Push) {
+      if (sequencer.lever_settled() && outcome.settled_door < 0)
+        outcome.settled_door = sequencer.door_reference();
+      if (replanner != nullptr)
+        (void)outcome.every_sample.add(replanner->estimate().lever_axis_point_held(tool).head<2>());
       const double gap =
           (sequencer.ee_pose().position -
            truth.grasp_position(sequencer.lever_reference(), sequencer.door_reference()))
@@ -90,11 +96,13 @@ TEST_CASE("swing replanner: from exact samples the swing ends on the true door's
   const Outcome replanned = run(sequencer, &replanner, truth, 0.0);
   REQUIRE(replanner.replanned());
   CHECK(replanner.replan_status() == vamm::PlanStatus::Ok);
-  // The fit is ready once the lever point has swung through the estimator's 15 deg (its other tests
-  // pass earlier on exact samples), about the true hinge, through the true closed lever point.
+  // The fit takes the cycles from the one the press reaches its throw (lever_settled), and is ready once
+  // the lever point has swung through the estimator's 15 deg from there (its other tests pass earlier
+  // on exact samples), about the true hinge, through the true closed lever point.
   const double min_arc = replanner.config().estimator.min_arc;
-  CHECK(replanner.replan_door_angle() >= min_arc);
-  CHECK(replanner.replan_door_angle() < min_arc + 0.01);
+  REQUIRE(replanned.settled_door > 0.0);
+  CHECK(replanner.replan_door_angle() >= replanned.settled_door + min_arc);
+  CHECK(replanner.replan_door_angle() < replanned.settled_door + min_arc + 0.01);
   CHECK((replanner.estimator().center() - truth.hinge_position().head<2>()).norm() < 1e-9);
   CHECK((replanner.closed_lever_axis_point() - truth.lever_axis_point(0.0)).norm() < 1e-12);
   const double swing = sequencer.parameters().trajectory.swing_angle;
@@ -126,6 +134,30 @@ TEST_CASE("swing replanner: with noisy samples the end is as close as the fit", 
     CHECK(outcome.final_gap < 2.0 * center_error + 0.005);
     CHECK(outcome.final_gap < 0.01);
   }
+}
+
+TEST_CASE("swing replanner: a grip off the grasp radius, the lever let go: the fit waits for it to settle",
+          "[swing_replanner]") {
+  // The tool holds the bar 1 cm further from the lever axis than the plan's grasp radius. The implied
+  // lever axis point is then off by 1 cm along the bar, turning with the lever: on a circle about the
+  // true hinge while the lever stands still, off it by 1 cm times the lever's turn while it turns.
+  vamm::DoorParameters<double> gripped;
+  gripped.grasp_radius += 0.01;
+  const vamm::Door<double> truth(gripped), planned(estimate());
+  vamm::DoorSequencerParameters<double> p;
+  p.lever_release.enabled = true;
+  Sequencer sequencer{planned, p};
+  REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  Replanner replanner(planned);
+  const Outcome outcome = run(sequencer, &replanner, truth, 0.0);
+  REQUIRE(replanner.replanned());
+  const Eigen::Vector2d hinge = truth.hinge_position().head<2>();
+  // Over the settled cycles only, the fit finds the true hinge.
+  CHECK((replanner.estimator().center() - hinge).norm() < 1e-9);
+  CHECK(replanner.replan_door_angle() >= outcome.settled_door + replanner.config().estimator.min_arc);
+  // Over every cycle of E, through the release's stop and return, it is millimetres off.
+  REQUIRE(outcome.every_sample.ready());
+  CHECK((outcome.every_sample.center() - hinge).norm() > 1e-3);
 }
 
 TEST_CASE("swing replanner: a right plan is re-planned onto itself", "[swing_replanner]") {
@@ -163,6 +195,11 @@ TEST_CASE("swing replanner: bad inputs", "[swing_replanner]") {
   const Pose bad{Vec3(std::nan(""), 0.0, 1.0), held.orientation};
   CHECK(replanner.update(sequencer, bad) == vamm::Status::NonFiniteInput);
   CHECK(replanner.estimator().samples() == 0);
+  // While the press still turns the lever in E the pose is not fitted; once it has settled it is.
+  REQUIRE_FALSE(sequencer.lever_settled());
+  CHECK(replanner.update(sequencer, held) == vamm::Status::Ok);
+  CHECK(replanner.estimator().samples() == 0);
+  while (!sequencer.lever_settled()) REQUIRE(sequencer.update(events, kDt) == vamm::Status::Ok);
   CHECK(replanner.update(sequencer, held) == vamm::Status::Ok);
   CHECK(replanner.estimator().samples() == 1);
   CHECK_FALSE(replanner.replanned());

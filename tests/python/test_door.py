@@ -212,17 +212,21 @@ def test_the_swing_replanner_ends_the_swing_on_the_true_door():
     replanner = vamm.SwingReplanner(planned)
     assert sequencer.plan([0.738, -0.025, 1.195], [math.sqrt(0.5), 0.0, math.sqrt(0.5), 0.0],
                           [0.0, 0.0, 0.0]) == vamm.PlanStatus.OK
-    dt, statuses = 2e-3, set()
+    dt, statuses, settled_door = 2e-3, set(), None
     while not sequencer.finished and sequencer.time < 120.0:
         engaged = sequencer.phase in (vamm.DoorPhase.GRASP, vamm.DoorPhase.PRESS, vamm.DoorPhase.PUSH)
         assert sequencer.update(dt, engaged, truth.lever_past_release(sequencer.lever_reference)) == vamm.Status.OK
         if sequencer.phase == vamm.DoorPhase.PRESS:
             statuses.add(sequencer.replan_swing(truth, 1.0))
+        if sequencer.phase == vamm.DoorPhase.PUSH and sequencer.lever_settled and settled_door is None:
+            settled_door = sequencer.door_reference
         tool = truth.grasp_pose(sequencer.lever_reference, sequencer.door_reference)
         assert replanner.update(sequencer, *tool) == vamm.Status.OK
     assert statuses == {vamm.PlanStatus.WRONG_PHASE}
     assert replanner.replanned and replanner.replan_status == vamm.PlanStatus.OK
-    assert math.radians(15.0) <= replanner.replan_door_angle < math.radians(16.0)
+    # The fit takes the cycles from the one the press reaches its throw, and is ready 15 deg on.
+    assert settled_door > 0.0
+    assert math.radians(15.0) <= replanner.replan_door_angle - settled_door < math.radians(16.0)
     np.testing.assert_allclose(replanner.estimator.center, np.asarray(truth.hinge_position)[:2], atol=1e-9)
     swing = sequencer.parameters.trajectory.swing_angle
     np.testing.assert_allclose(sequencer.ee_position, truth.grasp_position(math.pi / 4, swing), atol=1e-9)
@@ -337,7 +341,7 @@ def test_sequencer_with_lever_release_lets_the_lever_go_once_the_door_is_clear()
     ee_orientation = np.array([math.sqrt(0.5), 0.0, math.sqrt(0.5), 0.0])
     assert sequencer.plan([0.738, -0.025, 1.195], ee_orientation, [0.0, 0.0, 0.0]) == vamm.PlanStatus.OK
     grasp_point = door.grasp_position(0.0, 0.0)
-    levers, doors = [], []
+    levers, doors, settled = [], [], []
     while not sequencer.finished and sequencer.time < 120.0:
         engaged = np.linalg.norm(sequencer.ee_position - grasp_point) < 0.01
         released = door.lever_past_release(sequencer.lever_reference)
@@ -345,8 +349,14 @@ def test_sequencer_with_lever_release_lets_the_lever_go_once_the_door_is_clear()
         if sequencer.phase in (vamm.DoorPhase.PUSH, vamm.DoorPhase.DONE):
             levers.append(sequencer.lever_reference)
             doors.append(sequencer.door_reference)
+            settled.append(sequencer.lever_settled)
     assert sequencer.phase == vamm.DoorPhase.DONE
-    levers, doors = np.array(levers), np.array(doors)
+    levers, doors, settled = np.array(levers), np.array(doors), np.array(settled)
+    # lever_settled: false through the stop, the hold and the return, then true for good, the lever at rest.
+    first = int(np.argmax(settled))
+    assert 0 < first and not settled[:first].any() and settled[first:].all()
+    np.testing.assert_allclose(levers[first:], release.rest_angle, atol=1e-12)
+    assert abs(levers[first - 1] - release.rest_angle) > 0.0
     # Pressed no further than a little past the latch's release, held there until the door is clear,
     # then back to rest: the task ends on the door's pose for the lever at rest.
     assert levers.max() < door.parameters.lever_throw - 0.05

@@ -265,7 +265,7 @@ def trial(spec):
     names = [("t", 1), ("phase", 1), ("ee_ref", 3), ("ee", 3), ("base_ref", 3), ("base", 3), ("true", 6),
              ("estimated", 6), ("contact", 6), ("grasp", 6), ("door", 1), ("lever", 1), ("clearance", 1),
              ("stiffness", 6), ("grasp_error", 2), ("lever_axis", 3), ("lever_point", 3),
-             ("ref_lever_point", 3)]
+             ("ref_lever_point", 3), ("lever_settled", 1)]
     log = {k: np.zeros((steps, n)) for k, n in names}
     log["q"] = np.zeros((steps, 10))  # joint positions, for the replayed video (video.py)
     letters = "-ABCDE"
@@ -326,6 +326,7 @@ def trial(spec):
         log["true"][k], log["estimated"][k] = m.true_wrench, wrench
         log["contact"][k], log["grasp"][k] = m.contact_wrench, m.grasp_wrench
         log["door"][k], log["lever"][k] = sim.door_angle, sim.lever_angle
+        log["lever_settled"][k] = sequencer.lever_settled
         log["lever_axis"][k] = true_door.lever_axis(sim.door_angle)
         # The lever axis point the held tool implies, and the one the EE reference implies (the same
         # lever arm): on circles about the hinge whatever the lever angle.
@@ -483,7 +484,10 @@ def push_decomposition(log):
 def hinge_fit(log):
     """The hinge as a robot could find it from its own motion: vamm.HingeEstimator (least-squares circle)
     over phase E on the lever axis point the held tool implies (Door.lever_axis_point_held of the measured
-    tool pose; the grasp point itself spirals as the lever keeps turning). At the end of E: the centre's
+    tool pose; the grasp point itself spirals as the lever keeps turning), from the cycles on which the
+    lever reference stands still for good (DoorSequencer.lever_settled), as vamm.SwingReplanner takes
+    them: the implied point is off by the grip's offset along the bar times the lever's turn. At the end
+    of E: the centre's
     distance from the true hinge axis, the radius less the point's mean distance from that axis, in mm,
     and the arc it spans. When it first became ready, as the online re-plan (door.replan_swing) takes it:
     the centre's distance from the true axis and the door's angle then. NaN where it never became
@@ -491,7 +495,7 @@ def hinge_fit(log):
     import vamm
 
     estimator = vamm.HingeEstimator()
-    e = log["phase"][:, 0] == 5
+    e = (log["phase"][:, 0] == 5) & (log["lever_settled"][:, 0] > 0)
     hinge, ready = log["hinge"][:2], {}
     for point, door_angle in zip(log["lever_point"][e, :2], log["door"][e, 0]):
         estimator.add(point)
