@@ -3,8 +3,9 @@
 default with one error source removed at a time (joint-torque offsets, sensitivity errors and noise, the
 robot model's mass and centre-of-mass errors). Prints phase D-E's peak torque, phase E's mean torque
 about the lever axis and the vertical, the estimate's mean error about the vertical, and the
-oscillation of the estimate above 2 Hz. Exits non-zero unless every variant opens the door and the ideal
-one reads the true wrench."""
+oscillation of the estimate above 2 Hz. The lever is held at its throw through E (door.lever_release
+off), the paper's plan, under which the README's sensing table was measured. Exits non-zero unless every
+variant opens the door and the ideal one reads the true wrench."""
 
 import copy
 import sys
@@ -22,6 +23,7 @@ COLUMNS = [("peak_ee_torque_nm", "peak torque D-E [N m]"),
 
 def main():
     cfg = copy.deepcopy(config.CONFIG)
+    cfg["door"]["lever_release"] = False
     seed = common.trial_seeds(SEED, "door", 1)[0]
     rows, ok = [], True
     for sensing in door.SENSING:

@@ -5,7 +5,8 @@ Jacobian over phases D-E, for the first trial of each scenario of ``python -m va
 --seed 1``. The estimator amplifies a joint-torque error by up to 1 / sigma_min.
 
 --trials also runs each of those trials in the simulator: without the start tare (door.tare_at_start,
-off here, as these studies were measured) the dry run's optimum is not the trials'.
+off here, as these studies were measured, as is the lever release) the dry run's optimum is not the
+trials'.
 --ablation runs the scenario 1 trial that goes unstable with the stop at 0.175 m under every sensing
 variant of door.SENSING, and --damping the two trials that go unstable (0.175 and 0.20 m) with the
 variable law's force-dependent damping (eq. 15-16) changed one weight at a time, and with fixed gains.
@@ -48,6 +49,7 @@ def spec(offset, scenario, trial, sensing="default", law="variable", seed=SEED):
     # These studies were made before the robot tared its torque sensing at the start as well: they run
     # as measured then. With the start tare the two trials of UNSTABLE open the door.
     cfg["door"]["tare_at_start"] = False
+    cfg["door"]["lever_release"] = False  # held at its throw through E, as then
     trial_seed = common.trial_seeds(seed, "door", 3 * TRIALS)[scenario * TRIALS + trial]
     return {"config": cfg, "name": f"scenario{scenario + 1}", "index": scenario, "law": law,
             "seed": trial_seed, "trial": trial, "sensing": sensing}

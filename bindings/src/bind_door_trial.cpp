@@ -36,6 +36,8 @@ py::dict result_to_dict(const DoorTrialResult& result) {
     phase.push_back(letter == '-' ? 0 : 1 + (letter - 'A'));
   }
   d["phase"] = trial_log::column(phase);
+  const std::vector<int> settled(result.lever_settled.begin(), result.lever_settled.end());
+  d["lever_settled"] = trial_log::column(settled);
   d["planned_path"] = trial_log::stack(result.planned_path);
   d["torque_offset"] = result.torque_offset;
   d["grasped_seen"] = result.grasped;
@@ -121,9 +123,9 @@ void bind_door_trial(py::module_& m) {
       py::arg("simulation"), py::arg("config"),
       "One door trial (Sec. 4.3, phases A-E) all in C++: resets the simulation to config.start, runs\n"
       "until the sequencer ends it or duration_limit passes. Returns run_trial's log as numpy arrays\n"
-      "plus phase (index in '-ABCDE'), planned_path, torque_offset, grasped_seen, grasp_attempts,\n"
-      "latch_released, final_phase, max_door_angle, min_clearance, success (Table 5's criteria),\n"
-      "replanned and replan_door_angle (rad; NaN without a re-plan).");
+      "plus phase (index in '-ABCDE'), lever_settled (1/0), planned_path, torque_offset, grasped_seen,\n"
+      "grasp_attempts, latch_released, final_phase, max_door_angle, min_clearance, success (Table 5's\n"
+      "criteria), replanned and replan_door_angle (rad; NaN without a re-plan).");
 #else
   (void)m;
 #endif

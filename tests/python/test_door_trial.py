@@ -88,6 +88,7 @@ def as_door_log(result, cfg):
     planned = vamm.Door(door.estimated_door_parameters(cfg))
     phase = np.asarray(result["phase"], dtype=float)
     phase = np.append(phase[1:], 0.0)
+    settled = np.append(np.asarray(result["lever_settled"], dtype=float)[1:], 0.0)
     reference = np.vstack([result["reference_pose"][1:], result["reference_pose"][-1:]])
     held = lambda poses: np.array([planned.lever_axis_point_held(row[:3], row[3:]) for row in poses])  # noqa: E731
     return {"t": column(result["time"]), "phase": column(phase),
@@ -99,7 +100,7 @@ def as_door_log(result, cfg):
             "hinge": np.asarray(true_door.hinge_position), "q": result["q"],
             "tool_length": np.array([result["tool_length"]]), "ee_ref": reference[:, :3],
             "lever_point": held(result["tool_pose"]), "ref_lever_point": held(reference),
-            "replan_door": np.array([result["replan_door_angle"]])}
+            "replan_door": np.array([result["replan_door_angle"]]), "lever_settled": column(settled)}
 
 
 def both_trials(cfg, seed):
@@ -213,6 +214,9 @@ def test_a_missed_grasp_is_retried_from_a_new_sight_of_the_handle(retried_trials
     assert cpp["replan_door_angle"] == pytest.approx(python["log"]["replan_door"][0], abs=1e-9)
     key = "push_reference_radial_gap_end_mm"
     assert cpp_metrics[key] == pytest.approx(py_metrics[key], abs=1e-3)
+    # The lever settles on the same cycle in both (lever_settled in either log), so both fit alike.
+    for key in ("push_lever_settled_door_deg", "push_hinge_ready_door_deg"):
+        assert cpp_metrics[key] == pytest.approx(py_metrics[key], abs=1e-6), key
 
 
 def test_the_online_replan_puts_the_reference_on_the_held_point_path(trials, retried_trials):
@@ -225,11 +229,15 @@ def test_the_online_replan_puts_the_reference_on_the_held_point_path(trials, ret
     _, _, replanned = retried_trials
     assert not np.isfinite(planned["metrics"]["push_replan_door_deg"])
     assert abs(replanned["metrics"]["push_reference_radial_gap_end_mm"]) < 2.0
-    # The fit on the lever axis point (no spiral from the turning lever) is ready at the estimator's
-    # 15 deg arc, closer to the true hinge than the 5 mm its readiness asks of the standard error.
-    assert 15.0 <= replanned["metrics"]["push_replan_door_deg"] < 20.0
-    assert replanned["metrics"]["push_hinge_ready_door_deg"] < 20.0
-    assert replanned["metrics"]["push_hinge_ready_error_mm"] < 5.0
+    # The fit on the lever axis point (no spiral from the turning lever), over the cycles once the lever
+    # has settled, is ready at the estimator's 15 deg arc from there, closer to the true hinge than the
+    # 5 mm its readiness asks of the standard error; the re-plan takes it on that cycle, the door
+    # reference then within a degree of the door.
+    m = replanned["metrics"]
+    # (The estimator's arc is about its fitted centre, the door's angle about the true hinge: 14.5.)
+    assert 14.5 <= m["push_hinge_ready_door_deg"] - m["push_lever_settled_door_deg"] < 17.0
+    assert m["push_replan_door_deg"] == pytest.approx(m["push_hinge_ready_door_deg"], abs=1.0)
+    assert m["push_hinge_ready_error_mm"] < 5.0
 
 
 def test_the_arm_conditioning_level_raises_sigma_min_alike_in_both_trials(trials):
@@ -247,22 +255,26 @@ def test_the_arm_conditioning_level_raises_sigma_min_alike_in_both_trials(trials
 
 
 def test_the_lever_release_lets_the_lever_go_alike_in_both_trials(trials):
-    """door.lever_release (vamm.LeverReleaseParameters) reaches the sequencer in both loops alike: the
-    lever, held at 0.7 rad through E in the plain trial, ends E near the release's 0.25 rad rest, and the
-    mean torque the tool holds about the lever axis in E falls with the spring (0.53 -> 0.36 N m in this
-    trial), without the trial failing or the two loops parting."""
-    cfg = copy.deepcopy(experiment_config.CONFIG)
-    cfg["door"]["lever_release"] = True
-    _, cpp, python = both_trials(cfg, SEED)
+    """door.lever_release (vamm.LeverReleaseParameters, on by default) reaches the sequencer in both loops
+    alike. Against the lever held at its throw through E (lever_release false, the paper's plan), the
+    lever ends E near the release's 0.25 rad rest instead of past 0.6 rad, and the mean torque the tool
+    holds about the lever axis in E falls with the spring (0.53 -> 0.36 N m in this trial), without the
+    trial failing or the two loops parting."""
+    cfg, cpp, python = trials
+    assert cfg["door"]["lever_release"]
     cpp_metrics = door.metrics(as_door_log(cpp, cfg), cfg)
     assert python["success"] and cpp["success"]
     for key in ("peak_ee_torque_nm", "push_torque_lever_axis_nm"):
         assert cpp_metrics[key] == pytest.approx(python["metrics"][key], rel=PEAK_RELATIVE_TOLERANCE), key
-    plain = trials[2]
-    assert plain["log"]["lever"][-1, 0] > 0.6
+    held_cfg = copy.deepcopy(cfg)
+    held_cfg["door"]["lever_release"] = False
+    held = door.trial({"config": held_cfg, "index": INDEX, "law": LAW, "seed": SEED, "name": "scenario1",
+                       "trial": 0})
+    assert held["success"]
+    assert held["log"]["lever"][-1, 0] > 0.6
     assert python["log"]["lever"][-1, 0] < 0.35
-    held = python["metrics"]["push_torque_lever_axis_nm"]
-    assert held < 0.8 * plain["metrics"]["push_torque_lever_axis_nm"]
+    released = python["metrics"]["push_torque_lever_axis_nm"]
+    assert released < 0.8 * held["metrics"]["push_torque_lever_axis_nm"]
 
 
 def test_with_a_single_grasp_attempt_the_miss_aborts_the_trial():

@@ -125,18 +125,22 @@ def test_door_one_trial_per_scenario(tmp_path):
         for key in ("push_torque_lever_axis_nm", "push_torque_vertical_nm"):
             assert push[key] <= block["peak_ee_torque_nm"][0], (name, key)
         assert 0.0 < push["push_lever_angle_rad"] <= np.radians(45.0) + 0.01, name
-        # What the estimate reads at its D-E peak, as the paper measured it: at least most of the lever
-        # spring's 0.5-0.6 N m, and within the estimate's error of the true peak (0.40 N m on average at
-        # the true peaks of the ten-seed sweep).
+        # What the estimate reads at its D-E peak, as the paper measured it: at least most of the tool's
+        # share of the lever spring (0.5-0.6 N m at the latch's release), and within the estimate's error
+        # of the true peak (0.40 N m on average at the true peaks of the ten-seed sweep, lever held).
         assert 0.4 < block["peak_ee_torque_estimated_nm"][0] < block["peak_ee_torque_nm"][0] + 0.5, name
         # The hinge fitted over E to the lever axis point the tool implies is far nearer the true one than
-        # the plan's, whose radius is 3 cm too long (hinge_radius_error_m): the whole 40 degree swing is
-        # fitted, and the point is on a circle about the hinge whatever the lever does (0.1-0.5 mm off
-        # in the seed 1 run). It is ready once it spans the estimator's 15 degrees.
-        assert block["push_hinge_fit_arc_deg"][0] > 35.0, name
+        # the plan's, whose radius is 3 cm too long (hinge_radius_error_m). The fit starts once the lever
+        # has settled (the released lever's return ends about 11 degrees into the swing) and takes the
+        # rest of the 40 degree swing, on which the point is on a circle about the hinge (0.3-1.1 mm off
+        # in the seed 1 run). It is ready once it spans the estimator's 15 degrees from there.
+        settled = block["push_lever_settled_door_deg"][0]
+        assert 0.0 <= settled < 15.0, name
+        assert block["push_hinge_fit_arc_deg"][0] > 40.0 - settled - 5.0, name
         assert block["push_hinge_fit_error_mm"][0] < 3.0, name
         assert abs(block["push_hinge_fit_radius_error_mm"][0]) < 3.0, name
-        assert 15.0 <= block["push_hinge_ready_door_deg"][0] < 17.0, name
+        # (The estimator's arc is about its fitted centre, the door's angle about the true hinge: 14.5.)
+        assert 14.5 <= block["push_hinge_ready_door_deg"][0] - settled < 17.0, name
         assert block["push_hinge_ready_error_mm"][0] < 10.0, name
     # Reported, not asserted: the door swings wherever the tool pushes it, so the force of phases D-E is
     # mostly the door's own resistance (closer, damping, friction: about 10 N at the handle, the

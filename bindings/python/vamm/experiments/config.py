@@ -140,14 +140,16 @@ CONFIG = {
         # 0.5 s blend rang it to a peak torque of 2.8 N m and 1 s to 0.87, where 2 and 4 s leave 0.72 N m.
         "replan_swing": False,
         "replan_blend_s": 2.0,
-        # Beyond the paper, off by default (the plan holds the lever at its throw through E): letting the
-        # lever go (vamm.LeverReleaseParameters). The press stops when the latch lets go, decelerating
-        # over lever_release_stop_s; once the door reference has opened lever_release_clear_deg (2 deg,
-        # 28 mm at the latch edge of this 0.8 m handle: a latch bolt's pocket in its strike is some 15 mm
-        # deep along the swing) the lever turns back by minimum jerk over lever_release_return_s to
-        # lever_release_rest_rad, short of its upper stop, which a reference at the stop itself would
-        # press the bar into wherever the plan's geometry is off by a millimetre.
-        "lever_release": False,
+        # Beyond the paper, on by default: letting the lever go once the latch has, as a person does
+        # (vamm.LeverReleaseParameters; over the ten-seed sweep it lowers the variable law's peak D-E
+        # torque in 115 of 120 trials). false is the paper's plan, the lever held at its throw through E,
+        # under which the README's studies marked so were measured. The press stops when the latch lets
+        # go, decelerating over lever_release_stop_s; once the door reference has opened
+        # lever_release_clear_deg (2 deg, 28 mm at the latch edge of this 0.8 m handle: a latch bolt's
+        # pocket in its strike is some 15 mm deep along the swing) the lever turns back by minimum jerk
+        # over lever_release_return_s to lever_release_rest_rad, short of its upper stop, which a reference
+        # at the stop itself would press the bar into wherever the plan's geometry is off by a millimetre.
+        "lever_release": True,
         "lever_release_stop_s": 0.3,
         "lever_release_clear_deg": 2.0,
         "lever_release_rest_rad": 0.25,

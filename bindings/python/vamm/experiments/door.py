@@ -38,7 +38,7 @@ PUSH_METRICS = ["push_force_tangential_n", "push_force_radial_n", "push_force_ve
                 "push_estimate_error_vertical_nm", "push_lever_angle_rad"]
 # The hinge fitted to the lever axis point's path over phase E (hinge_fit), against the true door.
 HINGE_METRICS = ["push_hinge_fit_error_mm", "push_hinge_fit_radius_error_mm", "push_hinge_fit_arc_deg",
-                 "push_hinge_ready_error_mm", "push_hinge_ready_door_deg"]
+                 "push_hinge_ready_error_mm", "push_hinge_ready_door_deg", "push_lever_settled_door_deg"]
 # The EE reference off the held point's path at the end of E, and the door reference at the online
 # re-plan of the swing (door.replan_swing; NaN without): reference_gap.
 REPLAN_METRICS = ["push_reference_radial_gap_end_mm", "push_replan_door_deg"]
@@ -490,8 +490,8 @@ def hinge_fit(log):
     of E: the centre's
     distance from the true hinge axis, the radius less the point's mean distance from that axis, in mm,
     and the arc it spans. When it first became ready, as the online re-plan (door.replan_swing) takes it:
-    the centre's distance from the true axis and the door's angle then. NaN where it never became
-    ready."""
+    the centre's distance from the true axis and the door's angle then; and the door's angle when the
+    lever settled, where the fit starts. NaN where it never became ready."""
     import vamm
 
     estimator = vamm.HingeEstimator()
@@ -508,7 +508,8 @@ def hinge_fit(log):
     distance = np.linalg.norm(log["lever_point"][e, :2] - hinge, axis=1).mean()
     return {"push_hinge_fit_error_mm": float(np.linalg.norm(np.asarray(estimator.center) - hinge) * 1e3),
             "push_hinge_fit_radius_error_mm": float((estimator.radius - distance) * 1e3),
-            "push_hinge_fit_arc_deg": float(np.degrees(estimator.arc)), **ready}
+            "push_hinge_fit_arc_deg": float(np.degrees(estimator.arc)),
+            "push_lever_settled_door_deg": float(np.degrees(log["door"][e, 0][0])), **ready}
 
 
 def reference_gap(log):

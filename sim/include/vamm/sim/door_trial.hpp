@@ -33,6 +33,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -88,8 +89,9 @@ struct DoorTrialConfig {
 
   // The door experiment's defaults (bindings/python/vamm/experiments/config.py, section door):
   // hinge radius 3 cm too long and handle 2 cm too low in the plan, a 40 deg swing asked for, the base
-  // taking 0.7 of the grasp point's swing and stopping 0.175 m toward the hinge, the gripper closing in C,
-  // the box of scenario 1 mapped at its nominal place (0.7, -0.35), 0.3 m square, the handle seen exactly.
+  // taking 0.7 of the grasp point's swing and stopping 0.175 m toward the hinge, the lever let go once
+  // the latch has (sequencer.lever_release, beyond the paper), the gripper closing in C, the box of
+  // scenario 1 mapped at its nominal place (0.7, -0.35), 0.3 m square, the handle seen exactly.
   // Its scene is door_trial_scene({0.7, -0.35}): SceneSpec::door_opening()'s own box (x 0.95) is in the
   // base's path.
   static DoorTrialConfig paper() {
@@ -99,6 +101,7 @@ struct DoorTrialConfig {
     config.planned_door.lever_height -= 0.02;
     config.sequencer.trajectory.swing_angle = 40.0 * 3.14159265358979323846 / 180.0;
     config.sequencer.base_follow_fraction = 0.7;
+    config.sequencer.lever_release.enabled = true;
     config.base_hinge_offset = 0.175;
     config.grasp_in_phase_c = true;
     config.mapped_obstacles.push_back(
@@ -333,6 +336,7 @@ class DoorTrialReference {
 struct DoorTrialResult {
   TrialLog log;
   std::vector<DoorPhase> phase;                 // the sequencer's phase at each row
+  std::vector<std::uint8_t> lever_settled;      // its lever_settled() at each row (1: settled)
   std::vector<Eigen::Vector2d> planned_path;    // the base path's waypoints
   ArmVector torque_offset = ArmVector::Zero();  // the joint-space tare the trial set
   bool grasped = false;
@@ -418,6 +422,7 @@ DoorTrialResult run_door_trial_with(Simulation& sim, const DoorTrialConfig& conf
     const Measurement& m = sim.measurement();
     if (!close_loop_cycle(sim, controller, m.q, m.estimated_wrench, target, t, log)) break;
     result.phase.push_back(reference.phase());
+    result.lever_settled.push_back(reference.sequencer().lever_settled() ? 1 : 0);
   }
   result.torque_offset = reference.torque_offset();
   result.grasped = reference.grasp_seen();
