@@ -125,7 +125,13 @@ struct DoorSequencerParameters {
       return Validation::failure("release_timeout", double(release_timeout), "must be finite and >= 0");
     if (!(base_follow_fraction >= Scalar(0)) || !(base_follow_fraction <= Scalar(1)))
       return Validation::failure("base_follow_fraction", double(base_follow_fraction), "must lie in [0, 1]");
-    return lever_release.validate();
+    const Validation own_release = lever_release.validate();
+    if (!own_release.valid()) return own_release;
+    // The lever turns back once the door reference passes the clear angle: within the swing, or never.
+    if (lever_release.enabled && !(lever_release.clear_door_angle < trajectory.swing_angle))
+      return Validation::failure("lever_release.clear_door_angle", double(lever_release.clear_door_angle),
+                                 "must be below trajectory.swing_angle");
+    return Validation{};
   }
 };
 
@@ -330,8 +336,11 @@ class DoorSequencer {
       if (parameters_.lever_release.enabled)
         (void)lever_release_.begin(time_, swing_.lever_profile(press_elapsed));
     }
+    // Done once the swing and the press are over and, with the lever let go, its return too: the task
+    // ends on a lever reference at rest.
+    const bool lever_back = !lever_release_.begun() || lever_release_.returned(time_);
     if (phase_ == DoorPhase::Push && time_ - swing_start_ >= parameters_.trajectory.swing_duration &&
-        press_elapsed >= press_duration)
+        press_elapsed >= press_duration && lever_back)
       enter(DoorPhase::Done, time_);
   }
 

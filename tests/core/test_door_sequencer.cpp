@@ -380,6 +380,39 @@ TEST_CASE("door sequencer: lever_release stops the press at the latch and turns 
   CHECK(std::string(bad.validate().field) == "lever_release.stop_duration");
 }
 
+TEST_CASE("door sequencer: with a return slower than the swing, the task ends with the lever at rest",
+          "[door_sequencer]") {
+  vamm::DoorSequencerParameters<double> p;
+  p.lever_release.enabled = true;
+  p.lever_release.return_duration = 2.0 * p.trajectory.swing_duration;  // still turning as the swing ends
+  Sequencer sequencer{vamm::Door<double>(), p};
+  REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);
+  double return_start = -1.0, previous_lever = 0.0;
+  const auto record = [&](const Sequencer& s) {
+    if (s.phase() == Phase::Push && return_start < 0 && s.lever_reference() < previous_lever - 1e-12)
+      return_start = s.time() - kDt;
+    previous_lever = s.lever_reference();
+    return ideal_events(s);
+  };
+  const std::vector<Sample> log = run(sequencer, record, 120.0);
+  REQUIRE(sequencer.phase() == Phase::Done);
+  REQUIRE(return_start > 0.0);
+  // The swing alone would have ended the task return_duration / 2 earlier; it waits for the return.
+  const double swing_end = first_time(log, Phase::Push) + p.trajectory.swing_duration;
+  CHECK(return_start + p.lever_release.return_duration > swing_end + 1.0);
+  const double returned = return_start + p.lever_release.return_duration;
+  CHECK(first_time(log, Phase::Done) == Approx(returned).margin(2 * kDt));
+  CHECK(sequencer.lever_reference() == Approx(p.lever_release.rest_angle).margin(1e-12));
+  CHECK(sequencer.lever_settled());
+  // A clear angle the swing never reaches would never let the lever turn back: refused.
+  vamm::DoorSequencerParameters<double> bad = p;
+  bad.lever_release.clear_door_angle = bad.trajectory.swing_angle;
+  CHECK(std::string(bad.validate().field) == "lever_release.clear_door_angle");
+  CHECK_THROWS_WITH(Sequencer(vamm::Door<double>(), bad), Catch::Contains("trajectory.swing_angle"));
+  bad.lever_release.enabled = false;  // held, the lever never turns back: no constraint
+  CHECK(bad.validate().valid());
+}
+
 TEST_CASE("door sequencer: the held lever settles when the press reaches its throw", "[door_sequencer]") {
   Sequencer sequencer{vamm::Door<double>()};
   REQUIRE(sequencer.plan(start_pose(), Vec3(0, 0, 0)) == vamm::PlanStatus::Ok);

@@ -371,3 +371,10 @@ def test_sequencer_with_lever_release_lets_the_lever_go_once_the_door_is_clear()
     bad.lever_release = wrong
     with pytest.raises(ValueError, match="lever_release.return_duration"):
         vamm.DoorSequencer(door, bad)
+    # A clear angle the swing never reaches would never let the lever turn back.
+    beyond = vamm.DoorSequencerParameters()
+    far = beyond.lever_release
+    far.enabled, far.clear_door_angle = True, beyond.trajectory.swing_angle
+    beyond.lever_release = far
+    with pytest.raises(ValueError, match="lever_release.clear_door_angle.*swing_angle"):
+        vamm.DoorSequencer(door, beyond)
