@@ -90,9 +90,9 @@ struct BasePathParameters {
                                  "must be finite and >= 0");
     if (!(clearance_margin >= Scalar(0)) || !std::isfinite(clearance_margin))
       return Validation::failure("clearance_margin", double(clearance_margin), "must be finite and >= 0");
-    if (!(max_speed > Scalar(0)) || !std::isfinite(max_speed))
+    if (!detail::finite_positive(max_speed))
       return Validation::failure("max_speed", double(max_speed), "must be finite and > 0");
-    if (!(max_acceleration > Scalar(0)) || !std::isfinite(max_acceleration))
+    if (!detail::finite_positive(max_acceleration))
       return Validation::failure("max_acceleration", double(max_acceleration), "must be finite and > 0");
     return Validation{};
   }

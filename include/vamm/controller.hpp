@@ -91,7 +91,7 @@ struct ArmConditioning {
   Validation validate() const noexcept {
     if (!(gain >= Scalar(0)) || !std::isfinite(gain))
       return Validation::failure("arm_conditioning.gain", double(gain), "must be finite and >= 0");
-    if (!(damping > Scalar(0)) || !std::isfinite(damping))
+    if (!detail::finite_positive(damping))
       return Validation::failure("arm_conditioning.damping", double(damping), "must be finite and > 0");
     return {};
   }

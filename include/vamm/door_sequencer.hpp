@@ -110,7 +110,7 @@ struct DoorSequencerParameters {
     if (!own_trajectory.valid()) return own_trajectory;
     const Validation own_path = base_path.validate();
     if (!own_path.valid()) return own_path;
-    if (!(approach_duration > Scalar(0)) || !std::isfinite(approach_duration))
+    if (!detail::finite_positive(approach_duration))
       return Validation::failure("approach_duration", double(approach_duration), "must be finite and > 0");
     if (!(grasp_duration >= Scalar(0)) || !std::isfinite(grasp_duration))
       return Validation::failure("grasp_duration", double(grasp_duration), "must be finite and >= 0");

@@ -38,11 +38,11 @@ struct HingeEstimatorConfig {
   Scalar min_spacing = Scalar(0.002);
 
   Validation validate() const noexcept {
-    if (!std::isfinite(min_arc) || !(min_arc > Scalar(0)) || min_arc > Scalar(EIGEN_PI))
+    if (!detail::finite_positive(min_arc) || min_arc > Scalar(EIGEN_PI))
       return Validation::failure("min_arc", double(min_arc), "must be in (0, pi] rad");
     if (!std::isfinite(min_travel) || min_travel < Scalar(0))
       return Validation::failure("min_travel", double(min_travel), "must be finite and >= 0");
-    if (!std::isfinite(max_center_error) || !(max_center_error > Scalar(0)))
+    if (!detail::finite_positive(max_center_error))
       return Validation::failure("max_center_error", double(max_center_error), "must be finite and > 0");
     if (!std::isfinite(min_spacing) || min_spacing < Scalar(0))
       return Validation::failure("min_spacing", double(min_spacing), "must be finite and >= 0");

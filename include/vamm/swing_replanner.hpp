@@ -44,7 +44,7 @@ struct SwingReplannerConfig {
   Validation validate() const noexcept {
     const Validation own_estimator = estimator.validate();
     if (!own_estimator.valid()) return own_estimator;
-    if (!std::isfinite(blend_duration) || !(blend_duration > Scalar(0)))
+    if (!detail::finite_positive(blend_duration))
       return Validation::failure("blend_duration", double(blend_duration), "must be finite and > 0");
     return Validation{};
   }

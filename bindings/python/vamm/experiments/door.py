@@ -487,9 +487,8 @@ def hinge_fit(log):
     tool pose; the grasp point itself spirals as the lever keeps turning), from the cycles on which the
     lever reference stands still for good (DoorSequencer.lever_settled), as vamm.SwingReplanner takes
     them: the implied point is off by the grip's offset along the bar times the lever's turn. At the end
-    of E: the centre's
-    distance from the true hinge axis, the radius less the point's mean distance from that axis, in mm,
-    and the arc it spans. When it first became ready, as the online re-plan (door.replan_swing) takes it:
+    of E: the centre's distance from the true hinge axis, the radius less the point's mean distance from
+    that axis, in mm, and the arc it spans. When it first became ready, as the online re-plan (door.replan_swing) takes it:
     the centre's distance from the true axis and the door's angle then; and the door's angle when the
     lever settled, where the fit starts. NaN where it never became ready."""
     import vamm

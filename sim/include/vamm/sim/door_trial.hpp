@@ -204,7 +204,7 @@ class DoorTrialReference {
         dt_(control_period),
         tare_samples_(static_cast<int>(std::lround(config.tare_duration / control_period))) {
     detail::require_door_trial(config.validate());
-    if (!(control_period > 0.0) || !std::isfinite(control_period))
+    if (!vamm::detail::finite_positive(control_period))
       detail::require_door_trial(
           Validation::failure("control_period", control_period, "must be finite and > 0"));
     for (const GroundBox<double>& box : config.mapped_obstacles) sequencer_.add_obstacle(box);
