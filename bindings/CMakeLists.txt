@@ -22,7 +22,8 @@ endif()
 # One src/bind_<concept>.cpp per core header, each defining vamm::python::bind_<concept>(module);
 # bind_all.cpp, generated here, calls them lowest layer first (a type must be registered before another
 # binding uses it in a signature or a default argument), then any others alphabetically.
-set(VAMM_BINDING_LAYERS quaternion admittance base chain mobile_manipulator redundancy estimation door controller sim)
+set(VAMM_BINDING_LAYERS quaternion admittance base chain mobile_manipulator redundancy estimation
+                        torque_sensitivity door controller sim)
 file(GLOB VAMM_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/bind_*.cpp)
 set(VAMM_BINDING_FUNCTIONS "")
 foreach(layer ${VAMM_BINDING_LAYERS})

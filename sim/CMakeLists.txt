@@ -4,7 +4,8 @@ add_library(vamm_sim STATIC
   src/scene.cpp
   src/operator.cpp
   src/robot_model.cpp
-  src/simulation.cpp)
+  src/simulation.cpp
+  src/sensitivity_calibration.cpp)
 add_library(vamm::sim ALIAS vamm_sim)
 set_target_properties(vamm_sim PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME sim)
 target_include_directories(vamm_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -56,8 +56,19 @@ void bind_estimation(py::module_& m) {
           "reset() keeps it; the estimate moves with it at once.\n"
           "Returns the Status; NON_FINITE_INPUT leaves the offset as it was.")
       .def_property_readonly("torque_offset", &Estimator::torque_offset, "The joint torque offset (7,).")
+      .def(
+          "set_torque_sensitivity",
+          [](Estimator& estimator, const Estimator::JointVector& sensitivity) {
+            require(estimator.set_torque_sensitivity(sensitivity));
+          },
+          py::arg("sensitivity"),
+          "The sensors' sensitivities k (7,), divided out of the readings (TorqueSensitivityCalibration).\n"
+          "reset() keeps them; the estimate moves with them at once; tare after it. ValueError names a\n"
+          "value that is not finite and > 0, and nothing changes.")
+      .def_property_readonly("torque_sensitivity", &Estimator::torque_sensitivity,
+                             "The sensitivities divided out (7,); ones until set.")
       .def_property_readonly("residual", &Estimator::residual,
-                             "tau_model - tau_measured of the last update, before the offset is removed.")
+                             "tau_model - tau_measured / k of the last update, before the offset is removed.")
       .def_property_readonly("wrench", &Estimator::wrench, "Filtered estimate [f; tau].")
       .def_property_readonly("raw_wrench", &Estimator::raw_wrench, "The estimate before the filter.")
       .def_property_readonly("sigma_min", &Estimator::sigma_min, "Smallest singular value of J, last update.")

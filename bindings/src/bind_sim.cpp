@@ -175,6 +175,9 @@ void bind_measurement(py::module_& m) {
       .def_readonly("true_wrench", &Measurement::true_wrench)
       .def_readonly("estimated_wrench", &Measurement::estimated_wrench)
       .def_readonly("estimated_raw", &Measurement::estimated_raw)
+      .def_readonly("torque_residual", &Measurement::torque_residual,
+                    "tau_model - tau_sensor / k (k: the estimator's sensitivity), before its offset:\n"
+                    "what a tare averages.")
       .def_readonly("estimator_status", &Measurement::estimator_status);
 
   py::class_<WmmGeometry>(m, "WmmGeometry")
@@ -199,6 +202,12 @@ void bind_simulation(py::module_& m) {
            "Joint-space tare of the wrench estimate (7,), typically the mean of tau_model - tau_sensor\n"
            "at rest with nothing touching the tool. NaN/Inf: Status.NonFiniteInput, offset kept.")
       .def_property_readonly("torque_offset", &Simulation::torque_offset)
+      .def("set_torque_sensitivity", &Simulation::set_torque_sensitivity, py::arg("sensitivity"),
+           "Sensitivities (7,) the estimator divides out of the readings (calibrate_torque_sensitivity);\n"
+           "reset() keeps them, randomize() sets them to 1. ValueError names a bad value; tare after it.")
+      .def_property_readonly("torque_sensitivity", &Simulation::torque_sensitivity)
+      .def_property_readonly("drawn_torque_sensitivity", &Simulation::drawn_torque_sensitivity,
+                             "Ground truth: the sensors' sensitivities drawn for this trial.")
       .def("set_base_rates", &Simulation::set_base_rates, py::arg("rates"),
            "Base servo targets [x', y', theta'] (world). NaN/Inf: returns Status.NonFiniteInput, target zero.")
       .def("set_arm_velocities", &Simulation::set_arm_velocities, py::arg("velocities"),

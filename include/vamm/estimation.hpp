@@ -10,6 +10,9 @@
 // residual() over a short rest with nothing touching the tool). Subtracting a wrench measured at one
 // pose instead leaves (J^T)^+(q) b - (J^T)^+(q_tare) b of the offsets b at every other pose, and
 // (J^T)^+ grows large near singularities.
+// Sensitivity: a sensor reading k_j tau_j + b_j is divided by its sensitivity k_j (set_torque_sensitivity,
+// from TorqueSensitivityCalibration; 1 until set) before the residual, tau_model - tau_measured ./ k, so
+// the offset removed after it is b ./ k, which a tare at rest measures as before.
 // The sign makes f_ext the wrench the environment exerts on the robot (DESIGN.md): a push on the tool
 // along +x gives f_ext(0) > 0. The tool's weight is removed because the model torques include the tool.
 // Fixed size, noexcept and allocation-free: fit for the 1 kHz loop.
@@ -79,20 +82,35 @@ class WrenchEstimator {
   template <typename DerivedOffset>
   Status set_torque_offset(const Eigen::MatrixBase<DerivedOffset>& offset) noexcept {
     if (!offset.allFinite()) return Status::NonFiniteInput;
-    if (filter_started_) {
-      Wrench shift;
-      if (!damped_wrench(jacobian_, jacobian_.lazyProduct(jacobian_.transpose()), damping_ * damping_,
-                         JointVector(offset - offset_), shift))
-        return Status::NumericalFailure;
-      raw_ -= shift;
-      filtered_ -= shift;
-    }
+    if (!shift_estimate(JointVector(offset_ - offset))) return Status::NumericalFailure;
     offset_ = offset;
     return Status::Ok;
   }
   const JointVector& torque_offset() const noexcept { return offset_; }
-  // tau_model - tau_measured of the last accepted update, before the offset is removed: its mean at rest
-  // with nothing touching the tool is the offset to set.
+
+  // The sensors' sensitivities k (each finite and > 0; 1 until set), divided out of the readings. reset()
+  // keeps them. Like an offset, a change moves the estimate at once (the last reading, rescaled); a tare
+  // taken before it is stale, as the offset it removes is b ./ k: tare again after calibrating.
+  // A bad value fails the Validation, naming it, and changes nothing.
+  template <typename DerivedSensitivity>
+  Validation set_torque_sensitivity(const Eigen::MatrixBase<DerivedSensitivity>& sensitivity) noexcept {
+    const JointVector k = sensitivity;
+    for (int joint = 0; joint < kJoints; ++joint)
+      if (!detail::finite_positive(k(joint)))
+        return Validation::failure("torque_sensitivity", double(k(joint)), "must be finite and > 0");
+    const JointVector residual =
+        residual_ + measured_.cwiseQuotient(sensitivity_) - measured_.cwiseQuotient(k);
+    if (!shift_estimate(JointVector(residual - residual_)))
+      return Validation::failure("torque_sensitivity", double(k.minCoeff()),
+                                 "rescales the last reading to a wrench the damped (J^T)^+ cannot map");
+    residual_ = residual;
+    sensitivity_ = k;
+    return {};
+  }
+  const JointVector& torque_sensitivity() const noexcept { return sensitivity_; }
+
+  // tau_model - tau_measured ./ k of the last accepted update, before the offset is removed: its mean at
+  // rest with nothing touching the tool is the offset to set.
   const JointVector& residual() const noexcept { return residual_; }
 
   // Forget the filter state; the next update starts the filter at its own raw estimate.
@@ -100,6 +118,7 @@ class WrenchEstimator {
     raw_.setZero();
     filtered_.setZero();
     residual_.setZero();
+    measured_.setZero();
     jacobian_.setZero();
     filter_started_ = false;
     sigma_min_ = Scalar(0);
@@ -117,7 +136,8 @@ class WrenchEstimator {
     if (!tau_measured.allFinite() || !tau_model.allFinite() || !jacobian.allFinite())
       return Status::NonFiniteInput;
 
-    const JointVector residual = tau_model - tau_measured;
+    const JointVector measured = tau_measured;
+    const JointVector residual = tau_model - measured.cwiseQuotient(sensitivity_);
     const JointVector tau_external = residual - offset_;
     const Jacobian j = jacobian;
     const Eigen::Matrix<Scalar, 6, 6> gram = j.lazyProduct(j.transpose());
@@ -133,6 +153,7 @@ class WrenchEstimator {
 
     raw_ = raw;
     residual_ = residual;
+    measured_ = measured;
     jacobian_ = j;
     filtered_ = filter_started_ ? Wrench(filtered_ + smoothing(dt) * (raw - filtered_)) : raw;
     filter_started_ = true;
@@ -151,6 +172,20 @@ class WrenchEstimator {
   Scalar damping() const noexcept { return damping_; }
 
  private:
+  // A change of the residual moves the estimate (raw and filtered) by its map at the last update's
+  // Jacobian: exact at rest, so no filter transient follows a tare or a calibration. False if it does not
+  // map (the estimate is then left as it was).
+  bool shift_estimate(const JointVector& residual_change) noexcept {
+    if (!filter_started_) return true;
+    Wrench shift;
+    if (!damped_wrench(jacobian_, jacobian_.lazyProduct(jacobian_.transpose()), damping_ * damping_,
+                       residual_change, shift))
+      return false;
+    raw_ += shift;
+    filtered_ += shift;
+    return true;
+  }
+
   // (J J^T + lambda^2 I)^-1 J tau, the damped (J^T)^+ applied to joint torques, from J's Gram matrix;
   // false if the damped Gram matrix does not factor.
   static bool damped_wrench(const Jacobian& j, const Eigen::Matrix<Scalar, 6, 6>& gram, Scalar damping2,
@@ -204,7 +239,9 @@ class WrenchEstimator {
   Config config_;
   Validation validation_;
   JointVector offset_ = JointVector::Zero();
+  JointVector sensitivity_ = JointVector::Ones();
   JointVector residual_;
+  JointVector measured_;  // tau_measured of the last accepted update, to rescale it on a calibration
   Jacobian jacobian_;  // of the last accepted update, to carry an offset change into the estimate
   Wrench raw_;
   Wrench filtered_;

@@ -21,6 +21,7 @@
 #include "vamm/manipulability.hpp"
 
 #include "vamm/estimation.hpp"
+#include "vamm/torque_sensitivity.hpp"
 
 #include "vamm/controller.hpp"
 

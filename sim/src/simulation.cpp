@@ -312,6 +312,12 @@ void Simulation::randomize(std::uint64_t seed) {
   for (int i = 0; i < kArmJoints; ++i)
     torque_scale_(i) = 1.0 + options_.torque_noise.scale_error_max * unit(random_);
   estimator_.set_torque_offset(ArmVector::Zero());
+  set_torque_sensitivity(ArmVector::Ones());
+}
+
+void Simulation::set_torque_sensitivity(const ArmVector& sensitivity) {
+  const Validation v = estimator_.set_torque_sensitivity(sensitivity);
+  if (!v.valid()) throw SimulationError(v);
 }
 
 void Simulation::reset() { reset(paper_q0()); }
@@ -485,6 +491,7 @@ void Simulation::measure() {
                                                     measurement_.jacobian, control_period());
   measurement_.estimated_wrench = estimator_.wrench();
   measurement_.estimated_raw = estimator_.raw_wrench();
+  measurement_.torque_residual = estimator_.residual();
 }
 
 // MuJoCo's force/torque sensor gives the force and torque the parent (bracelet) exerts on the tool at

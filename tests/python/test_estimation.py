@@ -121,3 +121,124 @@ def test_matches_the_simulated_applied_wrench_from_the_harness_torques():
     estimator = vamm.WrenchEstimator(unfiltered())
     assert estimator.update(m.tau_sensor, m.tau_model, m.jacobian, sim.control_period) == vamm.Status.OK
     np.testing.assert_allclose(estimator.wrench, m.applied_wrench, atol=1e-6)
+
+
+def _dominant_jacobian(rng):
+    """A 6 x 7 Jacobian kept well conditioned by an identity block, whatever the draw."""
+    j = 0.3 * rng.normal(size=(6, 7))
+    j[:, :6] += np.eye(6)
+    return j
+
+
+def _calibration_pose(rng, k, b, load):
+    """One rest pose's readings without and with `load`, for sensors reading k tau + b: the true gravity
+    torques differ from the model's (its mass errors), and the load sags the arm (`sag`, seen by the
+    model too)."""
+    j = _dominant_jacobian(rng)
+    model, model_error, sag = rng.normal(size=7) * 10.0, rng.normal(size=7) * 0.5, rng.normal(size=7) * 0.2
+    true_unloaded = model + model_error
+    true_loaded = true_unloaded + sag - j.T @ load
+    return dict(unloaded_measured=k * true_unloaded + b, unloaded_model=model,
+                loaded_measured=k * true_loaded + b, loaded_model=model + sag, jacobian=j)
+
+
+SENSITIVITY = np.array([1.0, 1.018, 0.987, 1.012, 0.991, 1.004, 0.983])
+OFFSET = np.array([0.15, -0.2, 0.1, 0.18, -0.02, 0.01, 0.015])
+WEIGHT = np.array([0.0, 0.0, -2.0 * 9.81, 0.0, 0.2 * 9.81, 0.0])  # 2 kg, 0.1 m off the tool along x
+
+
+def test_a_known_load_recovers_the_sensors_sensitivities_and_the_model_errors_cancel():
+    rng = np.random.default_rng(5)
+    calibration = vamm.TorqueSensitivityCalibration()
+    for _ in range(4):
+        pose = _calibration_pose(rng, SENSITIVITY, OFFSET, WEIGHT)
+        assert calibration.add_pose(load=WEIGHT, **pose) == vamm.Status.OK
+    assert calibration.poses == 4
+    np.testing.assert_allclose(calibration.fit(), SENSITIVITY, atol=1e-12)
+    assert all(calibration.identified(j) for j in range(7))
+
+    # Divided out, then tared at rest: the estimate is the applied wrench at any pose; not without it.
+    estimators = [vamm.WrenchEstimator(unfiltered()) for _ in range(2)]
+    estimators[0].set_torque_sensitivity(calibration.fit())
+    tau_model = rng.normal(size=7) * 10.0
+    for estimator in estimators:
+        estimator.update(SENSITIVITY * tau_model + OFFSET, tau_model, _dominant_jacobian(rng), 1e-3)
+        estimator.set_torque_offset(estimator.residual)
+    np.testing.assert_allclose(estimators[0].torque_offset, -OFFSET / SENSITIVITY, atol=1e-12)
+    f = np.array([10.0, -6.0, 8.0, 0.5, -0.3, 0.2])
+    j = _dominant_jacobian(rng)
+    for estimator in estimators:
+        estimator.update(SENSITIVITY * (tau_model - j.T @ f) + OFFSET, tau_model, j, 1e-3)
+    np.testing.assert_allclose(estimators[0].wrench, f, atol=1e-10)
+    assert np.abs(estimators[1].wrench - f).max() > 0.02
+
+
+def test_a_joint_the_load_does_not_turn_keeps_one_and_bad_input_is_refused():
+    rng = np.random.default_rng(8)
+    calibration = vamm.TorqueSensitivityCalibration()
+    vertical = np.array([0.0, 0.0, -19.62, 0.0, 0.0, 0.0])
+    for _ in range(3):
+        pose = _calibration_pose(rng, SENSITIVITY, OFFSET, vertical)
+        pose["jacobian"][:, 0] = [0.3, -0.2, 0.0, 0.0, 0.0, 1.0]  # a vertical axis: no moment from a weight
+        pose["loaded_model"][0] = pose["unloaded_model"][0]
+        pose["loaded_measured"][0] = pose["unloaded_measured"][0]
+        assert calibration.add_pose(load=vertical, **pose) == vamm.Status.OK
+    assert not calibration.identified(0) and calibration.identified(1)
+    k = calibration.fit()
+    assert k[0] == 1.0
+    np.testing.assert_allclose(k[1:], SENSITIVITY[1:], atol=1e-12)
+
+    bad = _calibration_pose(rng, SENSITIVITY, OFFSET, vertical)
+    bad["loaded_measured"][3] = np.nan
+    assert calibration.add_pose(load=vertical, **bad) == vamm.Status.NON_FINITE_INPUT
+    assert calibration.poses == 3
+    with pytest.raises(ValueError, match="min_load_torque = -1"):
+        config = vamm.TorqueSensitivityConfig()
+        config.min_load_torque = -1.0
+        vamm.TorqueSensitivityCalibration(config)
+
+
+def test_a_wrong_load_fails_the_fit_naming_the_joint():
+    rng = np.random.default_rng(9)
+    calibration = vamm.TorqueSensitivityCalibration()
+    for _ in range(3):
+        pose = _calibration_pose(rng, SENSITIVITY, OFFSET, 1.25 * WEIGHT)
+        pose["loaded_model"] = pose["unloaded_model"]  # no sag, so the readings are exactly 1.25 k e
+        heavier = pose["jacobian"].T @ (1.25 * WEIGHT)
+        pose["loaded_measured"] = pose["unloaded_measured"] - SENSITIVITY * heavier
+        calibration.add_pose(load=WEIGHT, **pose)
+    with pytest.raises(ValueError, match="sensitivity of joint 1 = 1.25: .*max_sensitivity_error"):
+        calibration.fit()
+
+
+def test_a_sensitivity_that_is_not_finite_and_positive_is_refused_and_changes_nothing():
+    estimator = vamm.WrenchEstimator()
+    for bad in (0.0, -2.0, np.nan, np.inf):
+        k = np.ones(7)
+        k[2] = bad
+        with pytest.raises(ValueError, match="torque_sensitivity"):
+            estimator.set_torque_sensitivity(k)
+        np.testing.assert_array_equal(estimator.torque_sensitivity, np.ones(7))
+
+
+def test_the_harness_calibration_finds_the_drawn_sensitivities_and_lowers_the_estimate_error():
+    sim = vs.load("hand_guiding", seed=4)
+    start = np.array(sim.q)
+    plan = vs.SensitivityCalibrationPlan.gen3()
+    result = vs.calibrate_torque_sensitivity(sim, plan)
+    assert result.identified == [False] + [True] * 6
+    drawn = np.array(sim.drawn_torque_sensitivity)
+    assert np.abs(drawn - 1.0).max() > 0.005  # a draw the calibration has something to find in
+    # Each joint's k within four standard errors of the noise averaged over two readings.
+    samples = plan.average_time / sim.control_period
+    noise = np.array(vs.SimulationOptions().torque_noise.noise_std)  # the default options load() used
+    standard_error = np.sqrt(2.0 / samples) * noise[1:] / np.array(result.load_torque)[1:]
+    assert np.all(np.abs(np.array(result.sensitivity)[1:] - drawn[1:]) < 4.0 * standard_error)
+    assert result.sensitivity[0] == 1.0
+    np.testing.assert_array_equal(sim.torque_sensitivity, result.sensitivity)
+    np.testing.assert_array_equal(sim.q, start)
+    sim.randomize(5)
+    np.testing.assert_array_equal(sim.torque_sensitivity, np.ones(7))
+    plan.average_time = 0.0
+    with pytest.raises(ValueError, match="average_time = 0"):
+        vs.calibrate_torque_sensitivity(sim, plan)

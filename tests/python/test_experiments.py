@@ -99,6 +99,25 @@ def test_estimation_schema_and_errors(tmp_path):
     assert all(np.less_equal(summary["force_rms_error_n"], summary["force_max_error_n"]))
 
 
+
+def test_calibrating_the_sensors_sensitivity_lowers_the_estimates_torque_error(tmp_path):
+    """The sensors' sensitivity errors alias into torque about y and z at the tool (Table 3's worst rows);
+    with them calibrated ([common] calibrate_torque_sensitivity) the same trial misreads less about both,
+    and what reaches the estimate from the sensors is smaller too. Seed 4's trial draws errors of 1-2 %
+    on joints 2, 3, 4 and 6 (seed 3's: under 1 % on joints 2 and 4, little to find about y)."""
+    import copy
+
+    from vamm.experiments import common
+
+    calibrated = copy.deepcopy(common.load_config())
+    calibrated["common"]["calibrate_torque_sensitivity"] = True
+    runs = {name: experiments.run("estimation", tmp_path / name, trials=1, seed=4, jobs=1, config=config,
+                                  duration_s=12.0, progress=False)
+            for name, config in (("off", None), ("on", calibrated))}
+    assert runs["on"]["torque_sensitivity_calibrated"] and not runs["off"]["torque_sensitivity_calibrated"]
+    for key in ("torque_max_error_nm", "torque_rms_error_nm", "injected_torque_rms_error_nm"):
+        assert all(np.less(runs["on"][key][1:], runs["off"][key][1:])), key
+
 def test_door_one_trial_per_scenario(tmp_path):
     summary = experiments.run("door", tmp_path, trials=1, seed=4, jobs=2, progress=False)
     on_disk = json.loads((tmp_path / "door.json").read_text())

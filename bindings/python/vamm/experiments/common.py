@@ -140,16 +140,28 @@ def start_at_paper_q0(config, seed):
 
     sim = vamm.sim.load("hand_guiding", seed=seed)
     sim.reset(vamm.sim.Simulation.paper_q0())
+    calibrate_sensors(sim, config)
     wmm = wmm_model(sim, config)
     q = sim.measurement.q
     pose0 = wmm.ee_pose(q)
     return sim, wmm, pose0[:3, 3].copy(), quat_from_matrix(pose0[:3, :3]), np.asarray(q[:2]).copy()
 
 
+def calibrate_sensors(sim, config):
+    """The joint torque sensors' sensitivity calibration before a trial, if [common]
+    calibrate_torque_sensitivity asks for it (vamm.sim.SensitivityCalibrationPlan.gen3()). The
+    simulation ends reset where it started, the sensitivity set on its estimator; tares come after it."""
+    import vamm.sim
+
+    if config["common"]["calibrate_torque_sensitivity"]:
+        vamm.sim.calibrate_torque_sensitivity(sim)
+
+
 class JointTorqueTare:
     """The joint-space tare of the wrench estimate before contact, as a robot zeroes its force sensing:
-    the mean residual tau_model - tau_sensor over the window [start, end) s, at rest with nothing touching
-    the tool, becomes the estimator's torque offset (Simulation.set_torque_offset) at `end`."""
+    the mean residual tau_model - tau_sensor / k (Measurement.torque_residual; k the sensors' calibrated
+    sensitivity, 1 uncalibrated) over the window [start, end) s, at rest with nothing touching the tool,
+    becomes the estimator's torque offset (Simulation.set_torque_offset) at `end`."""
 
     def __init__(self, window):
         self.start, self.end = window
@@ -170,7 +182,7 @@ class JointTorqueTare:
                 raise RuntimeError("tare: the mean residual is not finite")
             return True
         if t >= self.start:
-            self.total += np.asarray(measurement.tau_model) - np.asarray(measurement.tau_sensor)
+            self.total += np.asarray(measurement.torque_residual)
             self.count += 1
         return False
 

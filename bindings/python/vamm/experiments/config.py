@@ -8,6 +8,13 @@ CONFIG = {
         "control_period_s": 0.001,  # paper: 1 kHz velocity-level control (Gen3 low-level loop)
         # Rim speed of the mecanum wheels: 1.1 m/s is a Ridgeback-class platform's top speed.
         "wheel_rim_speed_limit_m_s": 1.1,
+        # Beyond the paper: before each trial the robot calibrates its joint torque sensors' sensitivity
+        # with a known load (vamm.sim.calibrate_torque_sensitivity: 2 kg on a 0.1 m bar at the tool, read
+        # without and with it at five rest poses). The factory calibration leaves each sensor within 2 %
+        # (the harness's TorqueSensorNoise.scale_error_max); this finds joints 2-7 to about 0.1 %. Joint
+        # 1's axis is vertical and a weight never loads it: it stays uncalibrated. Off by default, as in the
+        # paper, whose robot did not.
+        "calibrate_torque_sensitivity": False,
     },
     "tracking": {
         # Sec. 4.2: x_e^d = x_e0 + [R_e sin(pi t/10), -R_e/2 sin(pi t/5), 0, 0, 0, 0],

@@ -173,6 +173,7 @@ def prepare(spec):
     options = sensing_options(spec.get("sensing", "default"), dc["estimator"])
     sim = vamm.sim.load(scene, options, seed=spec["seed"])
     sim.reset(vamm.sim.Simulation.paper_q0())
+    common.calibrate_sensors(sim, cfg)
     wmm = common.wmm_model(sim, cfg)
     q = sim.measurement.q
     pose0 = wmm.ee_pose(q)
@@ -307,7 +308,7 @@ def trial(spec):
         # at the start pose, as a robot does before it moves: A and B's approach then run without the
         # offsets, which the orientation admittance would follow on the way to the handle (and the arm's
         # self-motion with it). The tare at the pre-grasp pose replaces it.
-        residual = np.asarray(m.tau_model) - np.asarray(m.tau_sensor)
+        residual = np.asarray(m.torque_residual)
         if dc["tare_at_start"] and start_tare.add(residual):
             torque_offset = set_tare(sim, start_tare, spec)
         tare_from = (None if approach_start is None

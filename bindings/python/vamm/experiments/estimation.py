@@ -99,7 +99,10 @@ def trial(spec):
             untared = untared + np.linalg.solve(jacobian @ jacobian.T, jacobian @ tare.offset)
         log["estimated"][k], log["estimated_untared"][k] = estimate, untared
         log["estimated_raw"][k] = m.estimated_raw
-        log["tau_error"][k] = np.asarray(m.tau_sensor) - np.asarray(m.tau_true)
+        # The sensors' error as it reaches the estimate: their readings with the calibrated sensitivity
+        # divided out (1 uncalibrated), against the true torques.
+        read = np.asarray(m.tau_sensor) / np.asarray(sim.torque_sensitivity)
+        log["tau_error"][k] = read - np.asarray(m.tau_true)
         log["jacobian"][k] = np.ravel(m.jacobian)
         sim.command(controller.command)
         sim.step()
@@ -154,6 +157,7 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
     summary["injected_joint_torque_noise_std_nm"] = noise[0]
     summary["injected_joint_torque_bias_max_nm"] = noise[1]
     summary["injected_joint_torque_scale_error_max"] = noise[2]
+    summary["torque_sensitivity_calibrated"] = bool(cfg["common"]["calibrate_torque_sensitivity"])
     summary["paper"] = PAPER
     common.write_json(out / "estimation.json", summary)
     figures(results[0]["log"], out)

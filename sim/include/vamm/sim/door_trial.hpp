@@ -291,7 +291,7 @@ class DoorTrialReference {
   // before B's insertion, which starts approach_move = nominal(B) - insert_duration after B's start,
   // over the cycles before it, the tool at rest at the pre-grasp pose.
   void sample_tare(Simulation& sim) {
-    const ArmVector residual = sim.measurement().tau_model - sim.measurement().tau_sensor;
+    const ArmVector& residual = sim.measurement().torque_residual;
     if (config_.tare_at_start && start_tare_.add(residual, tare_samples_)) set_offset(sim, start_tare_);
     if (!approach_started_) return;
     const double insertion = approach_start_ + sequencer_.nominal_duration(DoorPhase::Approach) -

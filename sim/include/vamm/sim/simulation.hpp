@@ -110,6 +110,9 @@ struct Measurement {
   Vector6 true_wrench = Vector6::Zero();       // applied + contact + grasp: the exact f_ext on the tool
   Vector6 estimated_wrench = Vector6::Zero();  // WrenchEstimator, filtered
   Vector6 estimated_raw = Vector6::Zero();     // WrenchEstimator before the filter
+  // tau_model - tau_sensor ./ k, the estimator's residual before its offset (k: torque_sensitivity()):
+  // what a tare averages at rest.
+  ArmVector torque_residual = ArmVector::Zero();
   Status estimator_status = Status::Ok;
 };
 
@@ -149,6 +152,15 @@ class Simulation {
   // measurement; reset() keeps it, randomize() clears it (a new draw of the sensors' offsets).
   Status set_torque_offset(const ArmVector& offset) { return estimator_.set_torque_offset(offset); }
   const ArmVector& torque_offset() const noexcept { return estimator_.torque_offset(); }
+  // The sensitivities the estimator divides out of the readings (WrenchEstimator::set_torque_sensitivity,
+  // typically from calibrate_torque_sensitivity); 1 until set. reset() keeps them, randomize() sets them
+  // back to 1 (a new draw of the sensors). A bad value throws SimulationError naming it; the tare taken
+  // before a change is stale (it removes b ./ k): tare after calibrating.
+  void set_torque_sensitivity(const ArmVector& sensitivity);
+  const ArmVector& torque_sensitivity() const noexcept { return estimator_.torque_sensitivity(); }
+  // Ground truth for tests and studies: the sensitivity drawn for each joint's sensor this trial
+  // (TorqueSensorNoise::scale_error_max), which the robot itself never sees.
+  const ArmVector& drawn_torque_sensitivity() const noexcept { return torque_scale_; }
 
   // Servo targets, held until changed: base rates [x', y', theta'] (world) and arm joint velocities.
   // A NaN or Inf target returns Status::NonFiniteInput and sets that target to zero.

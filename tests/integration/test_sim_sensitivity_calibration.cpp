@@ -1,0 +1,111 @@
+// The sensitivity calibration run in the simulator against the sensitivities the simulator drew for its
+// sensors (its ground truth), and its effect on the wrench estimate under a push against the true wrench.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "vamm/sim/sensitivity_calibration.hpp"
+
+namespace {
+
+using vamm::sim::ArmVector;
+using vamm::sim::Simulation;
+using vamm::sim::Vector6;
+
+Simulation default_sim(std::uint64_t seed) {
+  vamm::sim::SimulationOptions options;
+  options.models_dir = std::string(VAMM_SOURCE_DIR) + "/sim/models";
+  options.seed = seed;
+  return Simulation(vamm::sim::SceneSpec::hand_guiding(), options);
+}
+
+// Holds the paper's q0 under `push` for 1 s, tared in joint space at rest before it; the mean error of
+// the estimate against the true wrench over the push's last 0.5 s.
+Vector6 estimate_error_under_push(Simulation& sim, const Vector6& push) {
+  const ArmVector q0 = sim.arm_positions();
+  auto hold = [&](int cycles, Vector6* error_sum) {
+    for (int i = 0; i < cycles; ++i) {
+      sim.set_arm_velocities(20.0 * (q0 - sim.arm_positions()));
+      sim.step();
+      if (error_sum != nullptr && i >= cycles / 2)
+        *error_sum += sim.measurement().estimated_wrench - sim.measurement().true_wrench;
+    }
+  };
+  ArmVector residual = ArmVector::Zero();
+  hold(300, nullptr);
+  for (int i = 0; i < 300; ++i) {
+    hold(1, nullptr);
+    const vamm::sim::Measurement& m = sim.measurement();
+    residual += m.tau_model - m.tau_sensor.cwiseQuotient(sim.torque_sensitivity());
+  }
+  REQUIRE(sim.set_torque_offset(residual / 300.0) == vamm::Status::Ok);
+  sim.apply_tool_wrench(push);
+  Vector6 error_sum = Vector6::Zero();
+  hold(1000, &error_sum);
+  return error_sum / 500.0;
+}
+
+}  // namespace
+
+TEST_CASE("the calibration finds the sensitivities the simulator drew, within the noise's standard error") {
+  const vamm::sim::SensitivityCalibrationPlan plan = vamm::sim::SensitivityCalibrationPlan::gen3();
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    Simulation sim = default_sim(seed);
+    const vamm::sim::Coordinates start = sim.q();
+    const vamm::sim::SensitivityCalibrationResult result = vamm::sim::calibrate_torque_sensitivity(sim, plan);
+    CAPTURE(seed, result.sensitivity.transpose(), sim.drawn_torque_sensitivity().transpose());
+    CHECK_FALSE(result.identified[0]);  // vertical axis: no weight loads it
+    CHECK(result.sensitivity(0) == 1.0);
+    // Each reading averages average_time of white noise; a pose's change is the difference of two.
+    const double samples = plan.average_time / sim.control_period();
+    for (int joint = 1; joint < 7; ++joint) {
+      CHECK(result.identified[static_cast<std::size_t>(joint)]);
+      CHECK(result.load_torque(joint) >= 3.0);
+      const double noise = sim.options().torque_noise.noise_std(joint);
+      const double standard_error = std::sqrt(2.0 / samples) * noise / result.load_torque(joint);
+      CHECK(std::abs(result.sensitivity(joint) - sim.drawn_torque_sensitivity()(joint)) <
+            4.0 * standard_error);
+    }
+    CHECK(sim.torque_sensitivity() == result.sensitivity);  // set on the estimator
+    CHECK((sim.q() - start).norm() == 0.0);                   // back where it started, mass off
+    CHECK(sim.time() == 0.0);
+    CHECK(sim.measurement().applied_wrench.isZero());
+  }
+}
+
+TEST_CASE("calibrated, the estimate of a push misreads its torque less than uncalibrated") {
+  // A 20 N push with 1 N m about y at the paper's q0, a pose the plan does not hold: the shoulder carries
+  // 10-15 N m of it, whose 2 % sensitivity error the uncalibrated estimate turns into tool torque.
+  Vector6 push;
+  push << 12.0, -8.0, 14.0, 0.3, 1.0, -0.4;
+  double calibrated_torque_error = 0.0, uncalibrated_torque_error = 0.0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    Simulation calibrated = default_sim(seed);
+    Simulation uncalibrated = default_sim(seed);
+    vamm::sim::calibrate_torque_sensitivity(calibrated, vamm::sim::SensitivityCalibrationPlan::gen3());
+    calibrated_torque_error += estimate_error_under_push(calibrated, push).tail<3>().norm();
+    uncalibrated_torque_error += estimate_error_under_push(uncalibrated, push).tail<3>().norm();
+  }
+  CAPTURE(calibrated_torque_error / 3.0, uncalibrated_torque_error / 3.0);
+  CHECK(calibrated_torque_error < 0.5 * uncalibrated_torque_error);
+}
+
+TEST_CASE("a bad calibration plan is refused, naming the field, and a wrong mass fails the fit") {
+  Simulation sim = default_sim(1);
+  vamm::sim::SensitivityCalibrationPlan plan = vamm::sim::SensitivityCalibrationPlan::gen3();
+  plan.mass = 0.0;
+  CHECK_THROWS_WITH(vamm::sim::calibrate_torque_sensitivity(sim, plan), Catch::Contains("mass = 0"));
+  plan = vamm::sim::SensitivityCalibrationPlan::gen3();
+  plan.poses.clear();
+  CHECK_THROWS_WITH(vamm::sim::calibrate_torque_sensitivity(sim, plan), Catch::Contains("poses is empty"));
+  // A bound tighter than the drawn sensitivities' errors refuses them, as it would a wrong mass.
+  plan = vamm::sim::SensitivityCalibrationPlan::gen3();
+  plan.fit.max_sensitivity_error = 1e-5;
+  CHECK_THROWS_WITH(vamm::sim::calibrate_torque_sensitivity(sim, plan),
+                    Catch::Contains("max_sensitivity_error"));
+  CHECK(sim.torque_sensitivity() == ArmVector::Ones());  // nothing set
+  vamm::sim::ArmVector bad = ArmVector::Ones();
+  bad(2) = -1.0;
+  CHECK_THROWS_WITH(sim.set_torque_sensitivity(bad), Catch::Contains("torque_sensitivity = -1"));
+}
