@@ -6,14 +6,14 @@
 // open (sim/include/vamm/sim/door_trial.hpp, the experiment's defaults). The real-time factor is the
 // trial's simulated length over its wall-clock time.
 //
-// Then a breakdown of its CPU time, by replaying the trial's own log piece by piece on a fresh scene:
-// the physics and measurement alone (Simulation::step with the logged commands, which includes the
-// robot's model torques and the wrench estimator) and the controller alone (its steps on the logged
-// encoders, wrenches and references). The rest is the sequencer, the logging and the loop.
-// Each is the best of --repetitions=N runs (3). --seconds=S also times the older swaying-reference loop for S
-// simulated seconds (the EE reference sways +-3 cm along x at 0.5 Hz, the base holds), reported beside. --out
-// writes JSON for performance_table.py. Exits non-zero if the door trial fails or the sway loop loses its
-// reference.
+// Then where that time goes, as the trial's own loop timed it (TrialLog::times, vamm/sim/runner.hpp):
+// the physics and measurement (Simulation::step, which includes the robot's model torques and the
+// wrench estimator), the controller, the sequencer's references (with perception and the tares) and
+// the logging; the rest of the wall time is the trial's setup, the loop and the clock reads.
+// Each figure is from the fastest of --repetitions=N runs (3). --seconds=S also times the older
+// swaying-reference loop for S simulated seconds (the EE reference sways +-3 cm along x at 0.5 Hz, the
+// base holds), reported beside. --out writes JSON for performance_table.py. Exits non-zero if the door
+// trial fails or the sway loop loses its reference.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -45,41 +45,6 @@ Simulation door_scene() {
   vamm::sim::SimulationOptions options;
   options.seed = 1;
   return Simulation(vamm::sim::door_trial_scene(Eigen::Vector2d(0.7, -0.35)), options);
-}
-
-// Physics and measurement alone: the trial's commands replayed open loop on a fresh scene.
-double time_physics(const vamm::sim::TrialLog& log) {
-  Simulation sim = door_scene();
-  sim.reset(Simulation::paper_q0());
-  sim.set_auto_grasp(true);
-  const vamm::MecanumBase<double> base = sim.mecanum_base();
-  const double begin = cpu_seconds();
-  for (const Eigen::VectorXd& v : log.command) {
-    sim.command(base, Eigen::Matrix<double, 11, 1>(v));
-    sim.step();
-  }
-  return cpu_seconds() - begin;
-}
-
-// The controller alone: its steps on the logged encoders, wrenches and references (3 base rows).
-double time_controller(const vamm::sim::TrialLog& log, const Simulation& scene) {
-  Wmm wmm = vamm::sim::door_trial_model(scene, DoorTrialConfig().wheel_rim_speed_limit);
-  using Controller = vamm::Controller<Wmm, vamm::VariableGains<double>, 3>;
-  Controller controller(wmm, Controller::Config{});
-  const auto& r0 = log.reference_pose.front();
-  controller.reset(vamm::Pose<double>{r0.head<3>(), Eigen::Quaterniond(r0(3), r0(4), r0(5), r0(6))});
-  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-  const double begin = cpu_seconds();
-  for (std::size_t k = 0; k < log.size(); ++k) {
-    const auto& r = log.reference_pose[k];
-    const vamm::Pose<double> reference{r.head<3>(), Eigen::Quaterniond(r(3), r(4), r(5), r(6))};
-    const vamm::Status status =
-        controller.step(log.q[k], vamm::Wrench<double>(log.estimated_wrench[k]), reference,
-                        vamm::Twist<double>::Zero(), Eigen::Vector3d(log.base_reference[k]), zero, 0.001);
-    if (!vamm::ok(status))
-      std::fprintf(stderr, "replayed controller step %zu: %s\n", k, vamm::to_string(status));
-  }
-  return cpu_seconds() - begin;
 }
 
 // The swaying-reference loop (no sequencer), for comparison with earlier results.
@@ -129,17 +94,20 @@ int main(int argc, char** argv) {
     if (std::strncmp(argv[i], "--out=", 6) == 0) out = argv[i] + 6;
   }
 
-  // The best of a few repetitions of each measurement: on a shared machine the others' load only ever
-  // adds time, so the least is the nearest to what one free core does.
+  // The fastest of a few repetitions: on a shared machine the others' load only ever adds time, so the
+  // least is the nearest to what one free core does; its breakdown is that run's own.
   Simulation sim = door_scene();
   vamm::sim::DoorTrialResult result;
-  double wall = 1e300, cpu = 1e300, physics = 1e300, control = 1e300;
+  double wall = 1e300, cpu = 1e300;
+  vamm::sim::LoopTimes times;
   for (int r = 0; r < repetitions; ++r) {
     const auto begin = Clock::now();
     const double cpu_begin = cpu_seconds();
     result = vamm::sim::run_door_trial(sim, DoorTrialConfig::paper());
     cpu = std::min(cpu, cpu_seconds() - cpu_begin);
-    wall = std::min(wall, seconds_since(begin));
+    const double run_wall = seconds_since(begin);
+    if (run_wall < wall) times = result.log.times;
+    wall = std::min(wall, run_wall);
   }
   const double simulated = double(result.log.size()) * sim.control_period();
   if (!result.success()) {
@@ -148,21 +116,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double factor = simulated / wall;
-  for (int r = 0; r < repetitions; ++r) {
-    physics = std::min(physics, time_physics(result.log));
-    control = std::min(control, time_controller(result.log, sim));
-  }
-  const double rest = cpu - physics - control;
+  const double rest = wall - times.physics - times.controller - times.reference - times.logging;
   const double per_cycle = 1e6 / double(result.log.size());
   std::printf(
       "door trial (phases A-E, door opened to %.1f deg): %.2f s simulated in %.3f s wall, "
       "real-time factor %.1f (target >= 20); %.3f s of CPU, %.1fx on CPU time\n",
       result.max_door_angle() * 180.0 / double(EIGEN_PI), simulated, wall, factor, cpu, simulated / cpu);
   std::printf(
-      "  CPU time per cycle: %.1f us = physics + measurement %.1f us, controller %.1f us, "
-      "sequencer + logging + loop %.1f us (the difference of separately timed parts: near 0, the "
-      "parts' own timing noise, which the replayed physics' colder caches can make negative)\n",
-      cpu * per_cycle, physics * per_cycle, control * per_cycle, rest * per_cycle);
+      "  wall time per cycle: %.1f us = physics + measurement %.1f us, controller %.1f us, "
+      "sequencer %.1f us, logging %.1f us, setup + loop + clocks %.1f us\n",
+      wall * per_cycle, times.physics * per_cycle, times.controller * per_cycle, times.reference * per_cycle,
+      times.logging * per_cycle, rest * per_cycle);
 
   double sway_wall = 0.0;
   if (sway_seconds > 0.0) {
@@ -177,9 +141,11 @@ int main(int argc, char** argv) {
          << ",\n  \"real_time_factor\": " << factor << ",\n  \"cpu_s\": " << cpu
          << ",\n  \"cpu_time_factor\": " << simulated / cpu << ",\n  \"cycles\": " << result.log.size()
          << ",\n  \"door_angle_rad\": " << result.max_door_angle() << ",\n  \"breakdown_us_per_cycle\": {"
-         << "\"physics_and_measurement\": " << physics * per_cycle
-         << ", \"controller\": " << control * per_cycle
-         << ", \"sequencer_logging_loop\": " << rest * per_cycle << "}";
+         << "\"physics_and_measurement\": " << times.physics * per_cycle
+         << ", \"controller\": " << times.controller * per_cycle
+         << ", \"sequencer\": " << times.reference * per_cycle
+         << ", \"logging\": " << times.logging * per_cycle
+         << ", \"setup_loop_clocks\": " << rest * per_cycle << "}";
     if (sway_seconds > 0.0)
       file << ",\n  \"sway\": {\"simulated_s\": " << sway_seconds << ", \"wall_s\": " << sway_wall
            << ", \"real_time_factor\": " << sway_seconds / sway_wall << "}";

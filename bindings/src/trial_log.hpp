@@ -51,6 +51,11 @@ inline pybind11::dict to_dict(const vamm::sim::TrialLog& log) {
   d["clearance"] = column(log.clearance);
   d["grasped"] = column(log.grasped);
   d["latched"] = column(log.latched);
+  // Wall-clock seconds in each part of the loop over the trial (vamm::sim::LoopTimes).
+  d["loop_reference_s"] = log.times.reference;
+  d["loop_controller_s"] = log.times.controller;
+  d["loop_physics_s"] = log.times.physics;
+  d["loop_logging_s"] = log.times.logging;
   d["status"] = log.status;
   d["diverged"] = log.diverged;
   d["message"] = log.message;

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -34,6 +35,7 @@ struct Outcome {
   vamm::sim::TrialLog log;
   double peak_force = 0.0;
   double displacement = 0.0;
+  double wall = 0.0;  // seconds run_trial took, timed around the call
 };
 
 template <typename Law>
@@ -53,8 +55,10 @@ Outcome hand_guiding_trial() {
   vamm::sim::RunnerOptions run;
   run.duration = 8.0;
   Outcome outcome;
+  const auto begin = std::chrono::steady_clock::now();
   outcome.log = vamm::sim::run_trial(
       sim, controller, [&](double, const Simulation&) { return hold; }, run);
+  outcome.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   for (std::size_t i = 0; i < outcome.log.size(); ++i) {
     outcome.peak_force = std::max(outcome.peak_force, outcome.log.true_wrench[i].head<3>().norm());
     outcome.displacement = std::max(outcome.displacement, outcome.log.tool_pose[i](0) - start.position.x());
@@ -83,6 +87,13 @@ TEST_CASE("a hand-guiding trial runs to the end and logs every cycle consistentl
   CHECK(variable.displacement > 0.01);
   CHECK(std::abs(log.tool_pose.back()(0) - log.reference_pose.back()(0)) < 0.003);
   CHECK(std::isinf(log.clearance.back()));
+  // The loop's own timing: every part took time, and together no more than the call did around them.
+  const vamm::sim::LoopTimes& times = log.times;
+  CHECK(times.reference > 0.0);
+  CHECK(times.controller > 0.0);
+  CHECK(times.physics > times.controller);  // MuJoCo's step outweighs the controller's
+  CHECK(times.logging > 0.0);
+  CHECK(times.reference + times.controller + times.physics + times.logging <= variable.wall);
 }
 
 TEST_CASE("in the closed loop the variable law needs less force than the fixed one (Sec. 4.3)") {

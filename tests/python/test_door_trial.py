@@ -5,6 +5,7 @@ peak forces; and the C++ trial meets Table 5's success criteria on its own log. 
 the handle is beyond the gripper's capture retries the grasp from a new sight, in both, the same way."""
 
 import copy
+import time
 
 import numpy as np
 import pytest
@@ -106,7 +107,9 @@ def as_door_log(result, cfg):
 def both_trials(cfg, seed):
     config, scene = cpp_config(cfg, INDEX, seed, LAW)
     sim = vsim.load(scene, seed=seed)
+    begin = time.perf_counter()
     cpp = vsim.run_door_trial(sim, config)
+    cpp["wall_s"] = time.perf_counter() - begin
     cpp["tool_length"] = sim.geometry.tool_length  # the arm's tool point, for door.metrics
     python = door.trial({"config": cfg, "index": INDEX, "law": LAW, "seed": seed, "name": "scenario1",
                          "trial": 0})
@@ -152,6 +155,14 @@ def test_the_cpp_trial_meets_the_success_criteria(trials):
     # Once engaged, the grasp holds to the end: the door was pushed open by the lever held in the gripper.
     grasped = cpp["grasped"] == 1.0
     assert np.all(np.diff(grasped.astype(int)) >= 0)
+
+
+def test_the_cpp_trial_times_its_loop_within_the_calls_own_time(trials):
+    _, cpp, _ = trials
+    parts = [cpp[f"loop_{part}_s"] for part in ("reference", "controller", "physics", "logging")]
+    assert all(part > 0.0 for part in parts)
+    assert cpp["loop_physics_s"] > cpp["loop_controller_s"]  # MuJoCo's step outweighs the controller's
+    assert sum(parts) <= cpp["wall_s"]  # timed inside the call, they cannot add up to more than it took
 
 
 def test_cpp_and_python_door_trials_agree(trials):

@@ -411,7 +411,7 @@ DoorTrialResult run_door_trial_with(Simulation& sim, const DoorTrialConfig& conf
   const long cycles = std::lround(config.duration_limit / sim.control_period());
   for (long k = 0; k < cycles; ++k) {
     const double t = sim.time();
-    const TrialReference target = reference(t, sim);
+    const TrialReference target = timed_reference(reference, t, sim, log);
     if (!ok(reference.status())) {
       log.status = reference.status();
       log.message =

@@ -5,6 +5,7 @@
 // and arm joint velocities through the base model's G -> one control period of physics.
 // No Python in the loop; the Python binding hands the log over as numpy arrays.
 #include <Eigen/Core>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -35,6 +36,17 @@ struct RunnerOptions {
   bool auto_grasp = false;
 };
 
+// Wall-clock time in each part of the loop, summed over the trial's cycles (steady_clock): the
+// references (for the door trial the sequencer, perception and tares), controller.step, the physics with
+// the measurement (MuJoCo, the robot model's torques, the wrench estimate) and the log row. Two clock
+// reads per part and cycle, some 0.1 us against a cycle's tens of microseconds.
+struct LoopTimes {
+  double reference = 0.0;
+  double controller = 0.0;
+  double physics = 0.0;
+  double logging = 0.0;
+};
+
 // One row per control cycle. Poses are [x, y, z, w, qx, qy, qz]; wrenches [f; tau] on the robot at
 // the tool point, world axes; gains are the diagonals [translational; rotational]; alpha and the tank
 // energy are NaN for gain laws that have none.
@@ -61,6 +73,7 @@ struct TrialLog {
   std::vector<double> clearance;  // base to nearest obstacle footprint (m)
   std::vector<int> grasped;
   std::vector<int> latched;
+  LoopTimes times;
   // How the trial ended: Ok, or the controller's status at the cycle it failed, or diverged.
   Status status = Status::Ok;
   bool diverged = false;
@@ -70,6 +83,21 @@ struct TrialLog {
 };
 
 namespace detail {
+
+using LoopClock = std::chrono::steady_clock;
+
+inline double seconds_between(LoopClock::time_point begin, LoopClock::time_point end) {
+  return std::chrono::duration<double>(end - begin).count();
+}
+
+// The references of this cycle, their time added to log.times.reference.
+template <typename ReferenceFn_>
+TrialReference timed_reference(ReferenceFn_& reference, double t, Simulation& sim, TrialLog& log) {
+  const LoopClock::time_point begin = LoopClock::now();
+  TrialReference target = reference(t, sim);
+  log.times.reference += seconds_between(begin, LoopClock::now());
+  return target;
+}
 
 template <typename Law_, typename = void>
 struct HasAlpha : std::false_type {};
@@ -148,11 +176,14 @@ template <typename Controller_>
 bool close_loop_cycle(Simulation& sim, Controller_& controller, const Coordinates& q, const Vector6& wrench,
                       const TrialReference& target, double t, TrialLog& log) {
   using Scalar = typename Controller_::Scalar;
+  const LoopClock::time_point begin = LoopClock::now();
   const Status status = controller.step(
       q.template cast<Scalar>(), Wrench<Scalar>(wrench.template cast<Scalar>()),
       Pose<Scalar>{target.ee.position.template cast<Scalar>(), target.ee.orientation.template cast<Scalar>()},
       Twist<Scalar>(target.ee_twist.template cast<Scalar>()), target.base.template cast<Scalar>(),
       target.base_rate.template cast<Scalar>(), Scalar(sim.control_period()));
+  const LoopClock::time_point stepped = LoopClock::now();
+  log.times.controller += seconds_between(begin, stepped);
   if (!ok(status)) {
     log.status = status;
     log.message = std::string("controller step at t = ") + std::to_string(t) + " s: " + to_string(status);
@@ -166,7 +197,10 @@ bool close_loop_cycle(Simulation& sim, Controller_& controller, const Coordinate
     log.message = e.what();
     return false;
   }
+  const LoopClock::time_point simulated = LoopClock::now();
+  log.times.physics += seconds_between(stepped, simulated);
   log_cycle(log, sim, controller, target, t);
+  log.times.logging += seconds_between(simulated, LoopClock::now());
   return true;
 }
 
@@ -184,7 +218,7 @@ TrialLog run_trial(Simulation& sim, Controller_& controller, ReferenceFn_&& refe
   const long cycles = std::lround(options.duration / dt);
   for (long k = 0; k < cycles; ++k) {
     const double t = sim.time();
-    const TrialReference target = reference(t, sim);
+    const TrialReference target = detail::timed_reference(reference, t, sim, log);
     // The encoders are read now; the wrench is the latest measured one, a cycle old (see Simulation).
     const Measurement& m = sim.measurement();
     const Vector6& wrench = options.use_true_wrench ? m.true_wrench : m.estimated_wrench;
