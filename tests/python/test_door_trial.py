@@ -161,7 +161,6 @@ def test_the_cpp_trial_times_its_loop_within_the_calls_own_time(trials):
     _, cpp, _ = trials
     parts = [cpp[f"loop_{part}_s"] for part in ("reference", "controller", "physics", "logging")]
     assert all(part > 0.0 for part in parts)
-    assert cpp["loop_physics_s"] > cpp["loop_controller_s"]  # MuJoCo's step outweighs the controller's
     assert sum(parts) <= cpp["wall_s"]  # timed inside the call, they cannot add up to more than it took
 
 

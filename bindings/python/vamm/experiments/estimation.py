@@ -209,6 +209,7 @@ def table(summary):
     noise = ", ".join(f"{x:g}" for x in summary["injected_joint_torque_noise_std_nm"])
     bias = ", ".join(f"{x:g}" for x in summary["injected_joint_torque_bias_max_nm"])
     scale = 100.0 * summary["injected_joint_torque_scale_error_max"]
+    calibrated = " (calibrated with a known load)" if summary.get("torque_sensitivity_calibrated") else ""
     return (f"Table 3 ({summary['trials']} trials; injected joint-torque noise std [{noise}] N m, offsets up to "
-            f"[{bias}] N m, sensitivity error up to {scale:g} %, one-cycle delay; estimate tared in joint "
-            f"space at rest before contact)\n\n" + "\n".join(lines))
+            f"[{bias}] N m, sensitivity error up to {scale:g} %{calibrated}, one-cycle delay; estimate tared "
+            f"in joint space at rest before contact)\n\n" + "\n".join(lines))
