@@ -20,13 +20,30 @@ void require_positive(double value, const char* field) {
 
 int cycles(double seconds, double period) { return static_cast<int>(std::lround(seconds / period)); }
 
-// Holds `pose` for `seconds`; with `reading`, the mean of the sensors' readings and the model's torques.
-void hold(Simulation& sim, const ArmVector& pose, double gain, double seconds, Reading* reading = nullptr) {
+// The wrench the mass's weight exerts on the robot at the tool point, world axes.
+Vector6 weight_wrench(const Simulation& sim, const SensitivityCalibrationPlan& plan) {
+  const Vector3 force(0.0, 0.0, -plan.mass * kGravity);
+  Vector6 wrench;
+  wrench << force, (sim.tool_pose().orientation.toRotationMatrix() * plan.offset).cross(force);
+  return wrench;
+}
+
+SimulationError pose_error(std::size_t index, const std::string& what) {
+  return SimulationError("sensitivity calibration: poses[" + std::to_string(index) + "] " + what);
+}
+
+// Holds poses[index] for `seconds`; with `reading`, the mean of the sensors' readings and the model's
+// torques. A reading taken while the tool touches the scene would book the contact as the sensors' error.
+void hold(Simulation& sim, const SensitivityCalibrationPlan& plan, std::size_t index, double seconds,
+          Reading* reading = nullptr) {
+  const ArmVector& pose = plan.poses[index];
   const int n = cycles(seconds, sim.control_period());
   Reading sum;
   for (int i = 0; i < n; ++i) {
-    sim.set_arm_velocities(gain * (pose - sim.arm_positions()));
+    sim.set_arm_velocities(plan.hold_gain * (pose - sim.arm_positions()));
     sim.step();
+    if (reading != nullptr && !sim.measurement().contact_wrench.isZero())
+      throw pose_error(index, "puts the tool in contact with the scene");
     sum.measured += sim.measurement().tau_sensor;
     sum.model += sim.measurement().tau_model;
   }
@@ -34,15 +51,25 @@ void hold(Simulation& sim, const ArmVector& pose, double gain, double seconds, R
   reading->measured = sum.measured / double(n);
   reading->model = sum.model / double(n);
   if (!reading->measured.allFinite() || !reading->model.allFinite())
-    throw SimulationError("sensitivity calibration: a reading at rest is not finite");
+    throw pose_error(index, "gives a reading at rest that is not finite");
 }
 
-// The wrench the mass's weight exerts on the robot at the tool point, world axes.
-Vector6 weight_wrench(const Simulation& sim, const SensitivityCalibrationPlan& plan) {
-  const Vector3 force(0.0, 0.0, -plan.mass * kGravity);
-  Vector6 wrench;
-  wrench << force, (sim.tool_pose().orientation.toRotationMatrix() * plan.offset).cross(force);
-  return wrench;
+// One pose: read at rest, hang the mass, read again, take the mass off.
+void add_pose(Simulation& sim, const SensitivityCalibrationPlan& plan, std::size_t index,
+              const Coordinates& start, TorqueSensitivityCalibration<double, kArmJoints>& calibration) {
+  Coordinates q = start;
+  q.tail<kArmJoints>() = plan.poses[index];
+  sim.reset(q);
+  Reading unloaded, loaded;
+  hold(sim, plan, index, plan.settle_time);
+  hold(sim, plan, index, plan.average_time, &unloaded);
+  const Vector6 weight = weight_wrench(sim, plan);
+  sim.apply_tool_wrench(weight);
+  hold(sim, plan, index, plan.settle_time);
+  hold(sim, plan, index, plan.average_time, &loaded);
+  sim.apply_tool_wrench(Vector6::Zero());
+  if (calibration.add_pose(unloaded, loaded, sim.arm_jacobian(), weight) != Status::Ok)
+    throw pose_error(index, "gives a tool Jacobian that is not finite");
 }
 
 }  // namespace
@@ -63,8 +90,8 @@ SensitivityCalibrationPlan SensitivityCalibrationPlan::gen3() {
 
 void SensitivityCalibrationPlan::validate() const {
   if (poses.empty()) throw SimulationError("sensitivity calibration: poses is empty");
-  for (const ArmVector& pose : poses)
-    if (!pose.allFinite()) throw SimulationError("sensitivity calibration: a pose is not finite");
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    if (!poses[i].allFinite()) throw pose_error(i, "is not finite");
   require_positive(mass, "mass");
   if (!offset.allFinite()) throw SimulationError("sensitivity calibration: offset is not finite");
   require_positive(settle_time, "settle_time");
@@ -79,20 +106,11 @@ SensitivityCalibrationResult calibrate_torque_sensitivity(Simulation& sim,
   const Coordinates start = sim.q();
   TorqueSensitivityCalibration<double, kArmJoints> calibration(plan.fit);
   sim.set_base_rates(Vector3::Zero());
-  for (const ArmVector& pose : plan.poses) {
-    Coordinates q = start;
-    q.tail<kArmJoints>() = pose;
-    sim.reset(q);
-    Reading unloaded, loaded;
-    hold(sim, pose, plan.hold_gain, plan.settle_time);
-    hold(sim, pose, plan.hold_gain, plan.average_time, &unloaded);
-    const Vector6 weight = weight_wrench(sim, plan);
-    sim.apply_tool_wrench(weight);
-    hold(sim, pose, plan.hold_gain, plan.settle_time);
-    hold(sim, pose, plan.hold_gain, plan.average_time, &loaded);
-    sim.apply_tool_wrench(Vector6::Zero());
-    if (calibration.add_pose(unloaded, loaded, sim.arm_jacobian(), weight) != Status::Ok)
-      throw SimulationError("sensitivity calibration: the Jacobian at a pose is not finite");
+  try {
+    for (std::size_t i = 0; i < plan.poses.size(); ++i) add_pose(sim, plan, i, start, calibration);
+  } catch (...) {
+    sim.reset(start);  // a failed calibration leaves the simulation where it was, the mass off
+    throw;
   }
   sim.reset(start);
 

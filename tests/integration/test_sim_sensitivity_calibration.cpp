@@ -109,3 +109,23 @@ TEST_CASE("a bad calibration plan is refused, naming the field, and a wrong mass
   bad(2) = -1.0;
   CHECK_THROWS_WITH(sim.set_torque_sensitivity(bad), Catch::Contains("torque_sensitivity = -1"));
 }
+
+TEST_CASE("a pose that puts the tool against the scene is refused, naming it, and the simulation is kept") {
+  // A box under the tool at the plan's first pose (the paper's q0, the wrist turned): its readings would
+  // book the contact's force as the sensors' error.
+  vamm::sim::SimulationOptions options;
+  options.models_dir = std::string(VAMM_SOURCE_DIR) + "/sim/models";
+  Simulation free_space(vamm::sim::SceneSpec::hand_guiding(), options);
+  const vamm::sim::Vector3 tool = free_space.tool_pose().position;
+  vamm::sim::SceneSpec scene = vamm::sim::SceneSpec::hand_guiding();
+  scene.obstacles.push_back(vamm::sim::BoxObstacle{tool.x(), tool.y(), 0.0, 0.2, 0.2, tool.z() + 0.02});
+  Simulation sim(scene, options);
+  const vamm::sim::Coordinates start = sim.q();
+  const vamm::sim::SensitivityCalibrationPlan plan = vamm::sim::SensitivityCalibrationPlan::gen3();
+  CHECK_THROWS_WITH(vamm::sim::calibrate_torque_sensitivity(sim, plan),
+                    Catch::Contains("poses[0] puts the tool in contact with the scene"));
+  CHECK(sim.q() == start);
+  CHECK(sim.time() == 0.0);
+  CHECK(sim.measurement().applied_wrench.isZero());
+  CHECK(sim.torque_sensitivity() == ArmVector::Ones());
+}

@@ -242,3 +242,18 @@ def test_the_harness_calibration_finds_the_drawn_sensitivities_and_lowers_the_es
     plan.average_time = 0.0
     with pytest.raises(ValueError, match="average_time = 0"):
         vs.calibrate_torque_sensitivity(sim, plan)
+
+
+def test_a_calibration_pose_against_the_scene_is_refused_and_the_simulation_is_kept():
+    """A box under the tool at the plan's first pose: the contact would read as the sensors' error."""
+    tool = np.asarray(vs.load("hand_guiding").tool_pose[0])
+    scene = vs.SceneSpec.hand_guiding()
+    scene.obstacles = [vs.BoxObstacle(x=float(tool[0]), y=float(tool[1]), yaw=0.0, length=0.2, width=0.2,
+                                      height=float(tool[2]) + 0.02)]
+    sim = vs.load(scene, seed=1)
+    start = np.array(sim.q)
+    with pytest.raises(ValueError, match=r"poses\[0\] puts the tool in contact with the scene"):
+        vs.calibrate_torque_sensitivity(sim)
+    np.testing.assert_array_equal(sim.q, start)
+    assert sim.time == 0.0
+    np.testing.assert_array_equal(sim.torque_sensitivity, np.ones(7))

@@ -41,8 +41,10 @@ struct SensitivityCalibrationResult {
 
 // Runs the plan from the simulation's present base pose, sets the fitted sensitivity on its estimator
 // (Simulation::set_torque_sensitivity) and returns it. It ends with the mass off and the simulation
-// reset to the coordinates it started from (reset() keeps the sensitivity; tare after it). Throws
-// SimulationError if the plan is invalid, a reading is not finite, or the fit refuses a sensitivity.
+// reset to the coordinates it started from (reset() keeps the sensitivity; tare after it), whether it
+// succeeds or not. Throws SimulationError, naming the field or the pose, if the plan is invalid, a pose
+// puts the tool in contact with the scene while it is read, a reading is not finite, or the fit refuses a
+// sensitivity; the sensitivity is then left as it was.
 SensitivityCalibrationResult calibrate_torque_sensitivity(Simulation& sim,
                                                           const SensitivityCalibrationPlan& plan);
 
