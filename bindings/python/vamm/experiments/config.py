@@ -11,9 +11,9 @@ CONFIG = {
         # Beyond the paper: before each trial the robot calibrates its joint torque sensors' sensitivity
         # with a known load (vamm.sim.calibrate_torque_sensitivity: 2 kg on a 0.1 m bar at the tool, read
         # without and with it at five rest poses). The factory calibration leaves each sensor within 2 %
-        # (the harness's TorqueSensorNoise.scale_error_max); this finds joints 2-7 to about 0.1 %. Joint
-        # 1's axis is vertical and a weight never loads it: it stays uncalibrated. Off by default, as in the
-        # paper, whose robot did not.
+        # (the harness's TorqueSensorNoise.scale_error_max); this finds joints 2-7 to within about 0.3 %,
+        # the sensors' noise averaged over the rests. Joint 1's axis is vertical and a weight never loads
+        # it: it stays uncalibrated. Off by default, as in the paper, whose robot did not.
         "calibrate_torque_sensitivity": False,
     },
     "tracking": {
