@@ -100,7 +100,7 @@ TEST_CASE("a joint the load does not turn keeps sensitivity 1 and is not identif
   CHECK(calibration.load_torque()(0) < 1e-12);
   CHECK_FALSE(calibration.identified(0));
   CHECK(calibration.identified(1));
-  JointVector k;
+  JointVector k = JointVector::Zero();
   REQUIRE(calibration.fit(k).valid());
   CHECK(k(0) == 1.0);
   CHECK((k.tail<6>() - true_sensitivity().tail<6>()).norm() < 1e-12);
@@ -121,7 +121,7 @@ TEST_CASE("with noisy readings the fit stays within a few of its standard errors
   Calibration calibration;
   for (int i = 0; i < 6; ++i)
     add(calibration, random_pose(), calibration_mass(), calibration_mass(), noise(), noise());
-  JointVector k;
+  JointVector k = JointVector::Zero();
   REQUIRE(calibration.fit(k).valid());
   const JointVector standard_error =
       (std::sqrt(2.0) * 0.1 / std::sqrt(300.0)) * calibration.load_torque().cwiseInverse();
@@ -258,7 +258,7 @@ TEST_CASE("calibrating allocates nothing and the float instantiation agrees with
                        pose.model_unloaded};
   Calibration calibration;
   Estimator estimator;
-  JointVector k;
+  JointVector k = JointVector::Zero();
   Eigen::internal::set_is_malloc_allowed(false);
   const vamm::Status added = calibration.add_pose(unloaded, loaded, pose.jacobian, calibration_mass());
   const bool fitted = calibration.fit(k).valid();
@@ -275,7 +275,7 @@ TEST_CASE("calibrating allocates nothing and the float instantiation agrees with
   REQUIRE(single.add_pose(SingleReading{unloaded.measured.cast<float>(), unloaded.model.cast<float>()},
                           SingleReading{loaded.measured.cast<float>(), loaded.model.cast<float>()},
                           pose.jacobian.cast<float>(), calibration_mass().cast<float>()) == vamm::Status::Ok);
-  Eigen::Matrix<float, 7, 1> single_k;
+  Eigen::Matrix<float, 7, 1> single_k = Eigen::Matrix<float, 7, 1>::Zero();
   REQUIRE(single.fit(single_k).valid());
   CHECK((single_k.cast<double>() - k).norm() < 1e-5);
 }
