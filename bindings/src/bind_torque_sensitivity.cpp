@@ -2,9 +2,6 @@
 // rest poses (vamm/torque_sensitivity.hpp), for scripts calibrating a real robot from its logs.
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
-#include <pybind11/stl.h>
-
-#include <vector>
 
 #include "bindings.hpp"
 #include "vamm/torque_sensitivity.hpp"
@@ -20,7 +17,7 @@ using Config = TorqueSensitivityConfig<double>;
 using Calibration = TorqueSensitivityCalibration<double, kGen3Joints>;
 using Vector = Calibration::JointVector;
 
-Calibration::JointVector fit(const Calibration& calibration) {
+Vector fit(const Calibration& calibration) {
   Vector sensitivity = Vector::Ones();
   require(calibration.fit(sensitivity));
   return sensitivity;

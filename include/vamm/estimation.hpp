@@ -98,12 +98,11 @@ class WrenchEstimator {
     for (int joint = 0; joint < kJoints; ++joint)
       if (!detail::finite_positive(k(joint)))
         return Validation::failure("torque_sensitivity", double(k(joint)), "must be finite and > 0");
-    const JointVector residual =
-        residual_ + measured_.cwiseQuotient(sensitivity_) - measured_.cwiseQuotient(k);
-    if (!shift_estimate(JointVector(residual - residual_)))
+    const JointVector change = measured_.cwiseQuotient(sensitivity_) - measured_.cwiseQuotient(k);
+    if (!shift_estimate(change))
       return Validation::failure("torque_sensitivity", double(k.minCoeff()),
                                  "rescales the last reading to a wrench the damped (J^T)^+ cannot map");
-    residual_ = residual;
+    residual_ += change;
     sensitivity_ = k;
     return {};
   }

@@ -105,7 +105,7 @@ class TorqueSensitivityCalibration {
   // Root sum of squares of the expected torque changes per joint over the poses so far.
   JointVector load_torque() const noexcept { return expected_squared_.cwiseSqrt(); }
   bool identified(int joint) const noexcept {
-    return joint >= 0 && joint < kJoints && load_torque()(joint) >= config_.min_load_torque;
+    return joint >= 0 && joint < kJoints && std::sqrt(expected_squared_(joint)) >= config_.min_load_torque;
   }
 
   // k per joint (1 where not identified), the reading's scale that WrenchEstimator::set_torque_sensitivity

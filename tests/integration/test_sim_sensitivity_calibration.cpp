@@ -36,8 +36,7 @@ Vector6 estimate_error_under_push(Simulation& sim, const Vector6& push) {
   hold(300, nullptr);
   for (int i = 0; i < 300; ++i) {
     hold(1, nullptr);
-    const vamm::sim::Measurement& m = sim.measurement();
-    residual += m.tau_model - m.tau_sensor.cwiseQuotient(sim.torque_sensitivity());
+    residual += sim.measurement().torque_residual;
   }
   REQUIRE(sim.set_torque_offset(residual / 300.0) == vamm::Status::Ok);
   sim.apply_tool_wrench(push);
