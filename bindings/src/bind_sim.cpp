@@ -238,6 +238,11 @@ void bind_simulation(py::module_& m) {
       .def("apply_tool_wrench", &Simulation::apply_tool_wrench, py::arg("wrench"),
            "External wrench on the robot at the tool point (world). NaN/Inf: returns\n"
            "Status.NonFiniteInput and the previous wrench stays applied.")
+      .def("set_tool_load", &Simulation::set_tool_load, py::arg("mass"), py::arg("offset"),
+           "Hangs a point mass (kg) centred offset (3,) from the tool point, tool frame, on the tool\n"
+           "(mass 0 takes it off; so does reset()). The robot's model does not have it, nor does\n"
+           "Measurement.true_wrench. ValueError for a mass < 0 or a value that is not finite.")
+      .def_property_readonly("tool_load_mass", &Simulation::tool_load_mass)
       .def(
           "attach_operator",
           [](Simulation& sim, const OperatorParameters& p) { sim.attach_operator(Operator(p)); },

@@ -36,22 +36,25 @@ void bind_torque_sensitivity(py::module_& m) {
   py::class_<Calibration>(m, "TorqueSensitivityCalibration",
                           "Joint torque sensors' sensitivity k from a known load: at poses held at rest,\n"
                           "the readings' change when the load is hung, against the load's torques -J^T w\n"
-                          "plus the model's change over the sag; k_j = sum(d e) / sum(e^2) per joint.")
+                          "plus the model's change over the sag; k_j = sum(w d e) / sum(w e^2) per joint.")
       .def(py::init<const Config&>(), py::arg("config") = Config(),
            "Validates the configuration (ValueError names a bad field).")
       .def(
           "add_pose",
           [](Calibration& calibration, const Vector& unloaded_measured, const Vector& unloaded_model,
              const Vector& loaded_measured, const Vector& loaded_model, const Calibration::Jacobian& jacobian,
-             const Calibration::Wrench& load) {
-            return calibration.add_pose({unloaded_measured, unloaded_model}, {loaded_measured, loaded_model},
-                                        jacobian, load);
+             const Calibration::Wrench& load, double unloaded_samples, double loaded_samples) {
+            return calibration.add_pose({unloaded_measured, unloaded_model, unloaded_samples},
+                                        {loaded_measured, loaded_model, loaded_samples}, jacobian, load);
           },
           py::arg("unloaded_measured"), py::arg("unloaded_model"), py::arg("loaded_measured"),
-          py::arg("loaded_model"), py::arg("jacobian"), py::arg("load"),
-          "One pose at rest: the mean readings and model torques (7,) without and with the load, the tool\n"
-          "Jacobian (6, 7) rows [v; w], and the wrench the load exerts on the robot at the tool point\n"
-          "(world axes). Returns the Status; NON_FINITE_INPUT changes nothing.")
+          py::arg("loaded_model"), py::arg("jacobian"), py::arg("load"), py::arg("unloaded_samples") = 1.0,
+          py::arg("loaded_samples") = 1.0,
+          "One pose at rest (or one instant of a motion run without and with the load): the readings and\n"
+          "model torques (7,) without and with the load, each the mean of *_samples instants (the pair's\n"
+          "weight in the fit), the tool Jacobian (6, 7) rows [v; w], and the wrench the load exerts on\n"
+          "the robot at the tool point (world axes). Returns the Status; NON_FINITE_INPUT (also for a\n"
+          "count of samples that is not > 0) changes nothing.")
       .def("fit", &fit,
            "k per joint (7,), 1 where not identified. ValueError, naming the joint, if a k is further\n"
            "from 1 than max_sensitivity_error.")

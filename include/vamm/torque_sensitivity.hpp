@@ -15,9 +15,13 @@
 // gravity torques over the sag the load causes at the held pose (small, and known only through the
 // model). The links' gravity and the model's own errors are in both readings and cancel, which a fit of
 // readings against the model's gravity torques cannot offer: its gain absorbs the model's mass errors.
-// Per joint, least squares over the poses: k_j = sum(d_j e_j) / sum(e_j^2).
+// Per joint, least squares over the poses: k_j = sum(w d_j e_j) / sum(w e_j^2), each pair weighed by
+// the instants its readings average, w = 1 / (1 / n_unloaded + 1 / n_loaded): the noise's variance in d
+// falls as 1 / w, so a rest averaged over 300 cycles counts as much as 300 single instants.
 // A joint the load hardly turns (the Gen3's joint 1: its axis is vertical and a weight never loads it)
-// is not identified and keeps k_j = 1.
+// is not identified and keeps k_j = 1. The pairs need not be rests: two runs of one motion, without and
+// with the load, paired instant by instant, obey d = k .* e as well, with w the load's wrench in motion
+// (its weight less its mass times its acceleration); a swing of joint 1 identifies it so.
 // Fixed size, noexcept and allocation-free; not a hot-path object, but firmware-safe.
 #include <Eigen/Core>
 #include <cmath>
@@ -60,10 +64,12 @@ class TorqueSensitivityCalibration {
   using Jacobian = Eigen::Matrix<Scalar, 6, Joints_>;
   using Wrench = Eigen::Matrix<Scalar, 6, 1>;
 
-  // The joints' readings and the model's torques at one rest, each averaged over the rest.
+  // The joints' readings and the model's torques at one rest, each averaged over the rest's `samples`
+  // instants (1: a single instant).
   struct RestReading {
     JointVector measured = JointVector::Zero();
     JointVector model = JointVector::Zero();
+    Scalar samples = Scalar(1);
   };
 
   explicit TorqueSensitivityCalibration(const Config& config = Config())
@@ -76,20 +82,24 @@ class TorqueSensitivityCalibration {
 
   // One pose held at rest, without and then with the load; `jacobian` is the tool Jacobian (6 x n, world
   // axes, rows [v; w]) and `load` the wrench the load exerts on the robot at the tool point, world axes.
-  // NonFiniteInput leaves the calibration as it was.
+  // NonFiniteInput (also for a count of samples that is not finite and > 0) leaves the calibration as
+  // it was.
   template <typename DerivedJacobian, typename DerivedWrench>
   Status add_pose(const RestReading& unloaded, const RestReading& loaded,
                   const Eigen::MatrixBase<DerivedJacobian>& jacobian,
                   const Eigen::MatrixBase<DerivedWrench>& load) noexcept {
     if (!validation_.valid()) return Status::InvalidConfiguration;
     if (!unloaded.measured.allFinite() || !unloaded.model.allFinite() || !loaded.measured.allFinite() ||
-        !loaded.model.allFinite() || !jacobian.allFinite() || !load.allFinite())
+        !loaded.model.allFinite() || !jacobian.allFinite() || !load.allFinite() ||
+        !detail::finite_positive(unloaded.samples) || !detail::finite_positive(loaded.samples))
       return Status::NonFiniteInput;
     const Jacobian j = jacobian;
     const Wrench w = load;
     const JointVector expected = loaded.model - unloaded.model - j.transpose() * w;
     const JointVector read = loaded.measured - unloaded.measured;
-    read_times_expected_ += read.cwiseProduct(expected);
+    const Scalar weight = Scalar(1) / (Scalar(1) / unloaded.samples + Scalar(1) / loaded.samples);
+    weighted_read_times_expected_ += weight * read.cwiseProduct(expected);
+    weighted_expected_squared_ += weight * expected.cwiseAbs2();
     expected_squared_ += expected.cwiseAbs2();
     ++poses_;
     return Status::Ok;
@@ -97,7 +107,8 @@ class TorqueSensitivityCalibration {
 
   int poses() const noexcept { return poses_; }
   void reset() noexcept {
-    read_times_expected_.setZero();
+    weighted_read_times_expected_.setZero();
+    weighted_expected_squared_.setZero();
     expected_squared_.setZero();
     poses_ = 0;
   }
@@ -116,7 +127,7 @@ class TorqueSensitivityCalibration {
     JointVector k = JointVector::Ones();
     for (int joint = 0; joint < kJoints; ++joint) {
       if (!identified(joint)) continue;
-      k(joint) = read_times_expected_(joint) / expected_squared_(joint);
+      k(joint) = weighted_read_times_expected_(joint) / weighted_expected_squared_(joint);
       if (!(std::abs(k(joint) - Scalar(1)) <= config_.max_sensitivity_error))
         return Validation::failure(joint_name(joint), double(k(joint)),
                                    "is further from 1 than max_sensitivity_error: a wrong load or a faulty "
@@ -137,8 +148,9 @@ class TorqueSensitivityCalibration {
 
   Config config_;
   Validation validation_;
-  JointVector read_times_expected_ = JointVector::Zero();
-  JointVector expected_squared_ = JointVector::Zero();
+  JointVector weighted_read_times_expected_ = JointVector::Zero();
+  JointVector weighted_expected_squared_ = JointVector::Zero();
+  JointVector expected_squared_ = JointVector::Zero();  // unweighted: the load's torques themselves
   int poses_ = 0;
 };
 

@@ -40,6 +40,10 @@
   "tool") 0.12 m along the flange z axis, as in the reference tool of the Gen3 check pose.
   The wrist force/torque sensor (site "ft_sensor") sits at the flange, between bracelet and tool,
   like the paper's ATI Axia80 ground truth.
+  Calibration load: body "calibration_load" at the tool point, massless and without geoms until the
+  harness hangs a mass on it (Simulation::set_tool_load: its mass and centre are edited in the model).
+  It hangs below the wrist sensor, which reads it as a load on the tool, and the robot's model of
+  itself never has it, as a robot knows only the calibration mass it was told of.
 
   Collision classes: environment geoms contype 1 conaffinity 1; robot geoms contype 2 conaffinity 1,
   so the robot touches the environment but never itself.
@@ -139,6 +143,7 @@
                         <geom name="finger_1" type="box" pos="0.018 0 0.10" size="0.004 0.012 0.03" rgba="0.3 0.3 0.3 1"/>
                         <geom name="finger_2" type="box" pos="-0.018 0 0.10" size="0.004 0.012 0.03" rgba="0.3 0.3 0.3 1"/>
                         <site name="tool" pos="0 0 0.12" size="0.006" rgba="0.1 0.8 0.2 1"/>
+                        <body name="calibration_load" pos="0 0 0.12"/>
                       </body>
                     </body>
                   </body>

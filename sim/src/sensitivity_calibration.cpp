@@ -9,6 +9,7 @@ namespace {
 
 constexpr double kGravity = 9.81;
 constexpr double kQuarterTurn = 1.5707963267948966;
+constexpr double kPi = 3.141592653589793;
 
 using Reading = TorqueSensitivityCalibration<double, kArmJoints>::RestReading;
 
@@ -20,12 +21,24 @@ void require_positive(double value, const char* field) {
 
 int cycles(double seconds, double period) { return static_cast<int>(std::lround(seconds / period)); }
 
-// The wrench the mass's weight exerts on the robot at the tool point, world axes.
-Vector6 weight_wrench(const Simulation& sim, const SensitivityCalibrationPlan& plan) {
-  const Vector3 force(0.0, 0.0, -plan.mass * kGravity);
+// The wrench the mass exerts on the robot at the tool point, world axes, its centre accelerating at
+// `acceleration` (zero at rest) with the tool at `tool`: [m (g - a); (R r) x m (g - a)].
+Vector6 load_wrench(const Pose<double>& tool, const SensitivityCalibrationPlan& plan,
+                    const Vector3& acceleration = Vector3::Zero()) {
+  const Vector3 force = plan.mass * (Vector3(0.0, 0.0, -kGravity) - acceleration);
   Vector6 wrench;
-  wrench << force, (sim.tool_pose().orientation.toRotationMatrix() * plan.offset).cross(force);
+  wrench << force, (tool.orientation.toRotationMatrix() * plan.offset).cross(force);
   return wrench;
+}
+
+Vector3 load_centre(const Simulation& sim, const SensitivityCalibrationPlan& plan) {
+  const Pose<double> tool = sim.tool_pose();
+  return tool.position + tool.orientation.toRotationMatrix() * plan.offset;
+}
+
+void require_no_contact(const Simulation& sim, const std::string& where) {
+  if (!sim.measurement().contact_wrench.isZero())
+    throw SimulationError("sensitivity calibration: " + where + " puts the tool in contact with the scene");
 }
 
 SimulationError pose_error(std::size_t index, const std::string& what) {
@@ -42,14 +55,14 @@ void hold(Simulation& sim, const SensitivityCalibrationPlan& plan, std::size_t i
   for (int i = 0; i < n; ++i) {
     sim.set_arm_velocities(plan.hold_gain * (pose - sim.arm_positions()));
     sim.step();
-    if (reading != nullptr && !sim.measurement().contact_wrench.isZero())
-      throw pose_error(index, "puts the tool in contact with the scene");
+    if (reading != nullptr) require_no_contact(sim, "poses[" + std::to_string(index) + "]");
     sum.measured += sim.measurement().tau_sensor;
     sum.model += sim.measurement().tau_model;
   }
   if (reading == nullptr) return;
   reading->measured = sum.measured / double(n);
   reading->model = sum.model / double(n);
+  reading->samples = double(n);
   if (!reading->measured.allFinite() || !reading->model.allFinite())
     throw pose_error(index, "gives a reading at rest that is not finite");
 }
@@ -63,13 +76,74 @@ void add_pose(Simulation& sim, const SensitivityCalibrationPlan& plan, std::size
   Reading unloaded, loaded;
   hold(sim, plan, index, plan.settle_time);
   hold(sim, plan, index, plan.average_time, &unloaded);
-  const Vector6 weight = weight_wrench(sim, plan);
-  sim.apply_tool_wrench(weight);
+  sim.set_tool_load(plan.mass, plan.offset);
   hold(sim, plan, index, plan.settle_time);
   hold(sim, plan, index, plan.average_time, &loaded);
-  sim.apply_tool_wrench(Vector6::Zero());
-  if (calibration.add_pose(unloaded, loaded, sim.arm_jacobian(), weight) != Status::Ok)
+  const Vector6 weight = load_wrench(sim.tool_pose(), plan);
+  const ArmJacobian jacobian = sim.arm_jacobian();
+  sim.set_tool_load(0.0, Vector3::Zero());
+  if (calibration.add_pose(unloaded, loaded, jacobian, weight) != Status::Ok)
     throw pose_error(index, "gives a tool Jacobian that is not finite");
+}
+
+// What the robot records at one instant of the swing: its readings, the tool Jacobian and pose, and
+// where the mass's centre is (the tool point's, without the mass).
+struct SwingSample {
+  Reading reading;
+  ArmJacobian jacobian;
+  Pose<double> tool;
+  Vector3 centre;
+};
+
+// One run of the swing from rest, with or without the mass; one sample per control cycle, each of the
+// instant its measurement describes, plus the centre's position one cycle past the last.
+std::vector<SwingSample> swing(Simulation& sim, const SensitivityCalibrationPlan& plan,
+                               const Coordinates& start, bool loaded) {
+  const double omega = 2.0 * kPi / plan.swing_period;
+  const double dt = sim.control_period();
+  const int n = plan.swing_cycles * cycles(plan.swing_period, dt);
+  Coordinates q = start;
+  q.tail<kArmJoints>() = plan.swing_pose;
+  q(kBaseCoordinates) -= plan.swing_amplitude;
+  sim.reset(q);
+  if (loaded) sim.set_tool_load(plan.mass, plan.offset);
+  std::vector<SwingSample> samples(static_cast<std::size_t>(n) + 1);
+  for (int i = 0; i < n; ++i) {
+    SwingSample& sample = samples[static_cast<std::size_t>(i)];
+    sample.centre = load_centre(sim, plan);
+    sample.tool = sim.tool_pose();
+    const double t = i * dt;
+    ArmVector reference = plan.swing_pose, rate = ArmVector::Zero();
+    reference(0) -= plan.swing_amplitude * std::cos(omega * t);
+    rate(0) = plan.swing_amplitude * omega * std::sin(omega * t);
+    sim.set_arm_velocities(rate + plan.hold_gain * (reference - sim.arm_positions()));
+    sim.step();
+    require_no_contact(sim, "the swing");
+    sample.reading.measured = sim.measurement().tau_sensor;
+    sample.reading.model = sim.measurement().tau_model;
+    sample.jacobian = sim.measurement().jacobian;
+  }
+  samples.back().centre = load_centre(sim, plan);
+  return samples;
+}
+
+// The swing without and then with the mass, paired instant by instant. The mass's acceleration is its
+// centre's second difference: under the semi-implicit integrator, exactly the acceleration of the
+// instant between the three positions.
+void add_swing(Simulation& sim, const SensitivityCalibrationPlan& plan, const Coordinates& start,
+               TorqueSensitivityCalibration<double, kArmJoints>& calibration) {
+  const std::vector<SwingSample> unloaded = swing(sim, plan, start, false);
+  const std::vector<SwingSample> loaded = swing(sim, plan, start, true);
+  sim.set_tool_load(0.0, Vector3::Zero());
+  const double dt2 = sim.control_period() * sim.control_period();
+  for (std::size_t i = 1; i + 1 < loaded.size(); ++i) {
+    const Vector3 acceleration = (loaded[i + 1].centre - 2.0 * loaded[i].centre + loaded[i - 1].centre) / dt2;
+    const Vector6 wrench = load_wrench(loaded[i].tool, plan, acceleration);
+    const Status added =
+        calibration.add_pose(unloaded[i].reading, loaded[i].reading, loaded[i].jacobian, wrench);
+    if (added != Status::Ok)
+      throw SimulationError("sensitivity calibration: the swing gives a reading that is not finite");
+  }
 }
 
 }  // namespace
@@ -85,6 +159,10 @@ SensitivityCalibrationPlan SensitivityCalibrationPlan::gen3() {
       (ArmVector() << 0.0, -0.3, 0.0, 2.0, 0.0, -0.8, -kQuarterTurn).finished(),
       (ArmVector() << 0.0, 0.4, 0.8, 1.6, -0.8, 1.2, 0.8).finished(),
   };
+  // Reaching forward, the tool pointing down, the bar turned outward: the mass 0.75 m from joint 1's
+  // axis and 0.19 m above the arm's base, clear of the deck and of ground obstacles.
+  plan.swing_pose << 0.0, 0.9, 0.0, 0.9, 0.0, 1.3, 2.0 * kQuarterTurn;
+  plan.swing_cycles = 3;
   return plan;
 }
 
@@ -97,6 +175,14 @@ void SensitivityCalibrationPlan::validate() const {
   require_positive(settle_time, "settle_time");
   require_positive(average_time, "average_time");
   require_positive(hold_gain, "hold_gain");
+  if (swing_cycles < 0)
+    throw SimulationError("sensitivity calibration: swing_cycles = " + std::to_string(swing_cycles) +
+                          " must be >= 0");
+  if (swing_cycles > 0) {
+    if (!swing_pose.allFinite()) throw SimulationError("sensitivity calibration: swing_pose is not finite");
+    require_positive(swing_amplitude, "swing_amplitude");
+    require_positive(swing_period, "swing_period");
+  }
   if (const Validation v = fit.validate(); !v.valid()) throw SimulationError(v);
 }
 
@@ -108,6 +194,7 @@ SensitivityCalibrationResult calibrate_torque_sensitivity(Simulation& sim,
   sim.set_base_rates(Vector3::Zero());
   try {
     for (std::size_t i = 0; i < plan.poses.size(); ++i) add_pose(sim, plan, i, start, calibration);
+    if (plan.swing_cycles > 0) add_swing(sim, plan, start, calibration);
   } catch (...) {
     sim.reset(start);  // a failed calibration leaves the simulation where it was, the mass off
     throw;

@@ -171,7 +171,7 @@ Simulation::Simulation(Physics physics, const SimulationOptions& options, const 
   std::vector<int> arm_bodies;
   const int arm_base = physics_.require_id(mjOBJ_BODY, "base_link");
   for (int b = 1; b < physics_.model()->nbody; ++b)
-    if (is_descendant(physics_.model(), b, arm_base)) arm_bodies.push_back(b);
+    if (b != load_body_ && is_descendant(physics_.model(), b, arm_base)) arm_bodies.push_back(b);
   robot_model_ = std::make_unique<RobotModel>(physics_.model(), arm_bodies);
   const std::size_t nv = static_cast<std::size_t>(physics_.model()->nv);
   bias_.assign(nv, 0.0);
@@ -204,6 +204,7 @@ void Simulation::bind_elements() {
   // drive() enforces the effort limits on the total torque (servo + feedforward) itself.
   for (const Servo& servo : servos_) physics_.model()->actuator_forcelimited[servo.actuator] = 0;
   tool_body_ = physics_.require_id(mjOBJ_BODY, "tool");
+  load_body_ = mj_name2id(m, mjOBJ_BODY, "calibration_load");
   tool_site_ = physics_.require_id(mjOBJ_SITE, "tool");
   sensor_site_ = physics_.require_id(mjOBJ_SITE, "ft_sensor");
   force_sensor_adr_ = m->sensor_adr[physics_.require_id(mjOBJ_SENSOR, "ft_force")];
@@ -346,6 +347,7 @@ void Simulation::clear_history() {
   base_rate_targets_.setZero();
   arm_velocity_targets_.setZero();
   applied_wrench_.setZero();
+  if (load_body_ >= 0) m->body_mass[load_body_] = 0.0;
   operator_.reset();
   estimator_.reset();
   torque_history_.assign(static_cast<std::size_t>(options_.torque_noise.delay_cycles) + 1, ArmVector::Zero());
@@ -379,6 +381,22 @@ Status Simulation::apply_tool_wrench(const Vector6& wrench) {
   if (!wrench.allFinite()) return Status::NonFiniteInput;
   applied_wrench_ = wrench;
   return Status::Ok;
+}
+
+void Simulation::set_tool_load(double mass, const Vector3& offset) {
+  if (load_body_ < 0)
+    throw SimulationError("'" + physics_.source() + "' has no body \"calibration_load\" to hang a load on");
+  if (!std::isfinite(mass) || mass < 0.0)
+    throw SimulationError("tool load: mass = " + std::to_string(mass) + " must be finite and >= 0");
+  if (!offset.allFinite()) throw SimulationError("tool load: offset is not finite");
+  mjModel* m = physics_.model();
+  m->body_mass[load_body_] = mass;
+  Eigen::Map<Vector3>(m->body_ipos + 3 * load_body_) = offset;  // the body's frame is the tool frame
+  physics_.synchronize();
+}
+
+double Simulation::tool_load_mass() const {
+  return load_body_ < 0 ? 0.0 : physics_.model()->body_mass[load_body_];
 }
 
 void Simulation::attach_operator(const Operator& hand) {
@@ -505,10 +523,11 @@ Vector6 Simulation::converted_sensor_wrench() const {
   const Eigen::Matrix3d r = matrix(d->site_xmat + 9 * sensor_site_);
   const Vector3 force = r * Eigen::Map<const Vector3>(d->sensordata + force_sensor_adr_);
   const Vector3 torque = r * Eigen::Map<const Vector3>(d->sensordata + torque_sensor_adr_);
-  const Vector3 weight = m->body_subtreemass[tool_body_] * Eigen::Map<const Vector3>(m->opt.gravity);
+  // The tool's own mass and centre: a calibration load below the sensor is a load it reads.
+  const Vector3 weight = m->body_mass[tool_body_] * Eigen::Map<const Vector3>(m->opt.gravity);
   const Vector3 tool_point = Eigen::Map<const Vector3>(d->site_xpos + 3 * tool_site_);
   const Vector3 sensor_point = Eigen::Map<const Vector3>(d->site_xpos + 3 * sensor_site_);
-  const Vector3 centre_of_mass = Eigen::Map<const Vector3>(d->subtree_com + 3 * tool_body_);
+  const Vector3 centre_of_mass = Eigen::Map<const Vector3>(d->xipos + 3 * tool_body_);
   Vector6 wrench;
   wrench.head<3>() = -force - weight;
   wrench.tail<3>() =

@@ -159,11 +159,44 @@ TEST_CASE("non-finite readings are refused and change nothing; reset forgets the
   Wrench bad_load = calibration_mass();
   bad_load(2) = std::numeric_limits<double>::infinity();
   CHECK(calibration.add_pose(good, good, pose.jacobian, bad_load) == vamm::Status::NonFiniteInput);
+  for (double samples : {0.0, -2.0, std::numeric_limits<double>::quiet_NaN()}) {
+    Reading no_samples = good;
+    no_samples.samples = samples;
+    CHECK(calibration.add_pose(no_samples, good, pose.jacobian, calibration_mass()) ==
+          vamm::Status::NonFiniteInput);
+  }
   CHECK(calibration.poses() == 1);
   CHECK(calibration.load_torque() == before);
   calibration.reset();
   CHECK(calibration.poses() == 0);
   CHECK(calibration.load_torque().isZero());
+}
+
+TEST_CASE("each pair weighs by the instants its readings average, as weighted least squares") {
+  // Readings that disagree with k .* e (noise on the loaded one), so that the weights matter: the fit is
+  // sum(w d e) / sum(w e^2) with w = 1 / (1/n_unloaded + 1/n_loaded), summed here independently.
+  std::mt19937_64 random(21);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  Calibration calibration;
+  JointVector weighted_de = JointVector::Zero(), weighted_ee = JointVector::Zero();
+  const double counts[3][2] = {{1.0, 1.0}, {300.0, 300.0}, {1.0, 50.0}};
+  for (const auto& count : counts) {
+    const Pose pose = random_pose();
+    const JointVector true_unloaded = pose.model_unloaded + pose.model_error;
+    const JointVector true_loaded = true_unloaded + pose.sag - pose.jacobian.transpose() * calibration_mass();
+    const JointVector disagreement = JointVector::NullaryExpr([&] { return noise(random); });
+    const Reading unloaded{read(true_unloaded), pose.model_unloaded, count[0]};
+    const Reading loaded{read(true_loaded, disagreement), pose.model_unloaded + pose.sag, count[1]};
+    REQUIRE(calibration.add_pose(unloaded, loaded, pose.jacobian, calibration_mass()) == vamm::Status::Ok);
+    const JointVector e = loaded.model - unloaded.model - pose.jacobian.transpose() * calibration_mass();
+    const JointVector d = loaded.measured - unloaded.measured;
+    const double w = 1.0 / (1.0 / count[0] + 1.0 / count[1]);
+    weighted_de += w * d.cwiseProduct(e);
+    weighted_ee += w * e.cwiseAbs2();
+  }
+  JointVector k;
+  REQUIRE(calibration.fit(k).valid());
+  CHECK((k - weighted_de.cwiseQuotient(weighted_ee)).cwiseAbs().maxCoeff() < 1e-12);
 }
 
 TEST_CASE("an invalid calibration configuration is rejected at construction, naming the field") {

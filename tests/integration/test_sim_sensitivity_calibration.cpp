@@ -54,23 +54,69 @@ TEST_CASE("the calibration finds the sensitivities the simulator drew, within th
     const vamm::sim::Coordinates start = sim.q();
     const vamm::sim::SensitivityCalibrationResult result = vamm::sim::calibrate_torque_sensitivity(sim, plan);
     CAPTURE(seed, result.sensitivity.transpose(), sim.drawn_torque_sensitivity().transpose());
-    CHECK_FALSE(result.identified[0]);  // vertical axis: no weight loads it
-    CHECK(result.sensitivity(0) == 1.0);
-    // Each reading averages average_time of white noise; a pose's change is the difference of two.
-    const double samples = plan.average_time / sim.control_period();
-    for (int joint = 1; joint < 7; ++joint) {
+    // Every pair's change is the difference of two readings, each at least one instant of white noise:
+    // sqrt(2) noise / (root sum of squares of the load's torques) bounds k's standard error (the rests,
+    // averaged, weigh more and do better).
+    for (int joint = 0; joint < 7; ++joint) {
       CHECK(result.identified[static_cast<std::size_t>(joint)]);
       CHECK(result.load_torque(joint) >= 3.0);
       const double noise = sim.options().torque_noise.noise_std(joint);
-      const double standard_error = std::sqrt(2.0 / samples) * noise / result.load_torque(joint);
+      const double standard_error_bound = std::sqrt(2.0) * noise / result.load_torque(joint);
       CHECK(std::abs(result.sensitivity(joint) - sim.drawn_torque_sensitivity()(joint)) <
-            4.0 * standard_error);
+            4.0 * standard_error_bound);
     }
+    CHECK(result.load_torque(0) >= 100.0);  // the swing: 3 N m at its ends over 6000 instants
     CHECK(sim.torque_sensitivity() == result.sensitivity);  // set on the estimator
     CHECK((sim.q() - start).norm() == 0.0);                   // back where it started, mass off
     CHECK(sim.time() == 0.0);
     CHECK(sim.measurement().applied_wrench.isZero());
+    CHECK(sim.tool_load_mass() == 0.0);
   }
+}
+
+TEST_CASE("without the swing, joint 1 is not identified and keeps sensitivity 1") {
+  vamm::sim::SensitivityCalibrationPlan plan = vamm::sim::SensitivityCalibrationPlan::gen3();
+  plan.swing_cycles = 0;
+  Simulation sim = default_sim(2);
+  const vamm::sim::SensitivityCalibrationResult result = vamm::sim::calibrate_torque_sensitivity(sim, plan);
+  CHECK_FALSE(result.identified[0]);  // vertical axis: no weight loads it
+  CHECK(result.sensitivity(0) == 1.0);
+  CHECK(result.load_torque(0) < 0.01);
+  for (std::size_t joint = 1; joint < 7; ++joint) CHECK(result.identified[joint]);
+}
+
+TEST_CASE("the calibration mass weighs on the joints as its wrench says, and comes off with reset") {
+  // Ideal sensing: the sensors read the true torques, the model is exact. Hung at rest, 2 kg 0.1 m along
+  // the tool's x changes the readings by -J^T [m g; (R r) x m g] plus the model's torques over the sag.
+  Simulation sim(vamm::sim::SceneSpec::hand_guiding(), [] {
+    vamm::sim::SimulationOptions options = vamm::sim::SimulationOptions::ideal();
+    options.models_dir = std::string(VAMM_SOURCE_DIR) + "/sim/models";
+    return options;
+  }());
+  const ArmVector q0 = sim.arm_positions();
+  auto settle = [&] {
+    for (int i = 0; i < 1500; ++i) {
+      sim.set_arm_velocities(20.0 * (q0 - sim.arm_positions()));
+      sim.step();
+    }
+    return sim.measurement();
+  };
+  const vamm::sim::Measurement unloaded = settle();
+  const vamm::sim::Vector3 offset(0.1, 0.0, 0.0);
+  sim.set_tool_load(2.0, offset);
+  CHECK(sim.tool_load_mass() == 2.0);
+  const vamm::sim::Measurement loaded = settle();
+  const vamm::sim::Vector3 force(0.0, 0.0, -2.0 * 9.81);
+  Vector6 weight;
+  weight << force, (sim.tool_pose().orientation.toRotationMatrix() * offset).cross(force);
+  const ArmVector expected = loaded.tau_model - unloaded.tau_model - loaded.jacobian.transpose() * weight;
+  CAPTURE(expected.transpose(), (loaded.tau_sensor - unloaded.tau_sensor).transpose());
+  CHECK((loaded.tau_sensor - unloaded.tau_sensor - expected).cwiseAbs().maxCoeff() < 1e-3);
+  CHECK(expected.cwiseAbs().maxCoeff() > 2.0);
+  CHECK(loaded.true_wrench.isZero());  // a known load, not the environment's
+  sim.reset();
+  CHECK(sim.tool_load_mass() == 0.0);
+  CHECK_THROWS_WITH(sim.set_tool_load(-1.0, offset), Catch::Contains("mass = -1"));
 }
 
 TEST_CASE("calibrated, the estimate of a push misreads its torque less than uncalibrated") {

@@ -226,22 +226,85 @@ def test_the_harness_calibration_finds_the_drawn_sensitivities_and_lowers_the_es
     start = np.array(sim.q)
     plan = vs.SensitivityCalibrationPlan.gen3()
     result = vs.calibrate_torque_sensitivity(sim, plan)
-    assert result.identified == [False] + [True] * 6
+    assert result.identified == [True] * 7  # joint 1 by the swing
     drawn = np.array(sim.drawn_torque_sensitivity)
     assert np.abs(drawn - 1.0).max() > 0.005  # a draw the calibration has something to find in
-    # Each joint's k within four standard errors of the noise averaged over two readings.
-    samples = plan.average_time / sim.control_period
+    # Each joint's k within four standard errors, bounded as if every pair were two single readings.
     noise = np.array(vs.SimulationOptions().torque_noise.noise_std)  # the default options load() used
-    standard_error = np.sqrt(2.0 / samples) * noise[1:] / np.array(result.load_torque)[1:]
-    assert np.all(np.abs(np.array(result.sensitivity)[1:] - drawn[1:]) < 4.0 * standard_error)
-    assert result.sensitivity[0] == 1.0
+    standard_error_bound = np.sqrt(2.0) * noise / np.array(result.load_torque)
+    assert np.all(np.abs(np.array(result.sensitivity) - drawn) < 4.0 * standard_error_bound)
     np.testing.assert_array_equal(sim.torque_sensitivity, result.sensitivity)
     np.testing.assert_array_equal(sim.q, start)
+    assert sim.tool_load_mass == 0.0
     sim.randomize(5)
     np.testing.assert_array_equal(sim.torque_sensitivity, np.ones(7))
     plan.average_time = 0.0
     with pytest.raises(ValueError, match="average_time = 0"):
         vs.calibrate_torque_sensitivity(sim, plan)
+    plan = vs.SensitivityCalibrationPlan.gen3()
+    plan.swing_period = 0.0
+    with pytest.raises(ValueError, match="swing_period = 0"):
+        vs.calibrate_torque_sensitivity(sim, plan)
+    plan.swing_cycles = 0  # no swing: joint 1 is not identified and keeps k = 1
+    result = vs.calibrate_torque_sensitivity(sim, plan)
+    assert result.identified == [False] + [True] * 6 and result.sensitivity[0] == 1.0
+
+
+def test_a_pair_weighs_by_the_instants_its_readings_average():
+    """k = sum(w d e) / sum(w e^2), w = 1 / (1/n_unloaded + 1/n_loaded): against numpy's weighted fit, on
+    pairs whose readings disagree (noise), so that the weights matter."""
+    rng = np.random.default_rng(11)
+    calibration = vamm.TorqueSensitivityCalibration()
+    weighted_de, weighted_ee = np.zeros(7), np.zeros(7)
+    for n_unloaded, n_loaded in ((1, 1), (300, 300), (1, 50)):
+        pose = _calibration_pose(rng, SENSITIVITY, OFFSET, WEIGHT)
+        pose["loaded_measured"] = pose["loaded_measured"] + rng.normal(size=7) * 0.05
+        assert calibration.add_pose(load=WEIGHT, unloaded_samples=n_unloaded, loaded_samples=n_loaded,
+                                    **pose) == vamm.Status.OK
+        e = pose["loaded_model"] - pose["unloaded_model"] - pose["jacobian"].T @ WEIGHT
+        d = pose["loaded_measured"] - pose["unloaded_measured"]
+        w = 1.0 / (1.0 / n_unloaded + 1.0 / n_loaded)
+        weighted_de += w * d * e
+        weighted_ee += w * e * e
+    np.testing.assert_allclose(calibration.fit(), weighted_de / weighted_ee, rtol=1e-12)
+    pose = _calibration_pose(rng, SENSITIVITY, OFFSET, WEIGHT)
+    for bad in (0.0, -3.0, np.nan):
+        assert calibration.add_pose(load=WEIGHT, unloaded_samples=bad, **pose) == vamm.Status.NON_FINITE_INPUT
+    assert calibration.poses == 3
+
+
+def test_the_calibration_mass_weighs_on_the_joints_as_its_wrench_says():
+    """Ideal sensing, held at q0: 2 kg hung 0.1 m along the tool's x changes the readings by
+    -J^T [m g; (R r) x m g] plus the model's torques over the sag; reset() takes it off."""
+    options = vs.SimulationOptions.ideal()
+    sim = vs.load("hand_guiding", options=options)
+    q0 = np.array(sim.arm_positions)
+
+    def settle():
+        for _ in range(1500):
+            sim.set_arm_velocities(20.0 * (q0 - np.array(sim.arm_positions)))
+            sim.step()
+        return sim.measurement
+
+    unloaded = settle()
+    offset = np.array([0.1, 0.0, 0.0])
+    sim.set_tool_load(2.0, offset)
+    assert sim.tool_load_mass == 2.0
+    loaded = settle()
+    position, quaternion = sim.tool_pose
+    rotation = vamm.quat_to_rotation_matrix(np.asarray(quaternion))
+    force = np.array([0.0, 0.0, -2.0 * 9.81])
+    weight = np.concatenate([force, np.cross(rotation @ offset, force)])
+    expected = (np.asarray(loaded.tau_model) - np.asarray(unloaded.tau_model)
+                - np.asarray(loaded.jacobian).T @ weight)
+    read = np.asarray(loaded.tau_sensor) - np.asarray(unloaded.tau_sensor)
+    np.testing.assert_allclose(read, expected, atol=1e-3)
+    assert np.abs(expected).max() > 2.0
+    np.testing.assert_array_equal(loaded.true_wrench, np.zeros(6))
+    sim.reset()
+    assert sim.tool_load_mass == 0.0
+    with pytest.raises(ValueError, match="mass = -1"):
+        sim.set_tool_load(-1.0, offset)
 
 
 def test_a_calibration_pose_against_the_scene_is_refused_and_the_simulation_is_kept():

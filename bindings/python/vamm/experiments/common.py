@@ -149,12 +149,15 @@ def start_at_paper_q0(config, seed):
 
 def calibrate_sensors(sim, config):
     """The joint torque sensors' sensitivity calibration before a trial, if [common]
-    calibrate_torque_sensitivity asks for it (vamm.sim.SensitivityCalibrationPlan.gen3()). The
-    simulation ends reset where it started, the sensitivity set on its estimator; tares come after it."""
+    calibrate_torque_sensitivity asks for it (vamm.sim.SensitivityCalibrationPlan.gen3(), with [common]
+    calibration_swing_cycles swings of joint 1). The simulation ends reset where it started, the
+    sensitivity set on its estimator; tares come after it."""
     import vamm.sim
 
     if config["common"]["calibrate_torque_sensitivity"]:
-        vamm.sim.calibrate_torque_sensitivity(sim)
+        plan = vamm.sim.SensitivityCalibrationPlan.gen3()
+        plan.swing_cycles = int(config["common"]["calibration_swing_cycles"])
+        vamm.sim.calibrate_torque_sensitivity(sim, plan)
 
 
 class JointTorqueTare:

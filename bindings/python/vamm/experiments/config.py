@@ -11,10 +11,15 @@ CONFIG = {
         # Beyond the paper: before each trial the robot calibrates its joint torque sensors' sensitivity
         # with a known load (vamm.sim.calibrate_torque_sensitivity: 2 kg on a 0.1 m bar at the tool, read
         # without and with it at five rest poses). The factory calibration leaves each sensor within 2 %
-        # (the harness's TorqueSensorNoise.scale_error_max); this finds joints 2-7 to within about 0.3 %,
-        # the sensors' noise averaged over the rests. Joint 1's axis is vertical and a weight never loads
-        # it: it stays uncalibrated. Off by default, as in the paper, whose robot did not.
+        # (the harness's TorqueSensorNoise.scale_error_max). Joint 1's axis is vertical and a weight never
+        # loads it: the calibration swings it 0.3 rad each way over 2 s periods, without and with the
+        # mass, and reads the mass's inertia. Over seeds 1-5 this finds every joint to within 0.11 %
+        # (joint 1 without the swing keeps its error, up to 1.8 % there). Off by default, as in the
+        # paper, whose robot did not.
         "calibrate_torque_sensitivity": False,
+        # Periods of joint 1's swing (SensitivityCalibrationPlan.swing_cycles); 0 leaves joint 1
+        # uncalibrated, for a robot with no room to sweep its arm.
+        "calibration_swing_cycles": 3,
     },
     "tracking": {
         # Sec. 4.2: x_e^d = x_e0 + [R_e sin(pi t/10), -R_e/2 sin(pi t/5), 0, 0, 0, 0],

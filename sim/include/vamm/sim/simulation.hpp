@@ -210,6 +210,14 @@ class Simulation {
   // A wrench the environment exerts on the robot at the tool point (world axes), held until changed;
   // a non-finite one returns Status::NonFiniteInput and the previous wrench stays.
   Status apply_tool_wrench(const Vector6& wrench);
+  // A calibration mass hung on the tool (the scene's body "calibration_load"): a point mass centred
+  // `offset` from the tool point in the tool frame, carried by the physics with its weight and inertia.
+  // The robot's model of itself does not have it, and it is not in Measurement::true_wrench (the wrench
+  // of the environment): its wrench is known from its mass. reset() takes it off. Throws
+  // SimulationError naming a mass that is not finite and >= 0 or an offset that is not finite, or a
+  // scene without the body.
+  void set_tool_load(double mass, const Vector3& offset);
+  double tool_load_mass() const;
   // The operator grabs the tool where it is now; its wrench is applied every physics step.
   void attach_operator(const Operator& hand);
   void detach_operator();
@@ -313,6 +321,7 @@ class Simulation {
   int arm_dof_[kArmJoints] = {};
   std::array<Servo, kCoordinates> servos_{};
   int tool_body_ = -1;
+  int load_body_ = -1;  // "calibration_load", optional
   int tool_site_ = -1;
   int sensor_site_ = -1;
   int force_sensor_adr_ = -1;
