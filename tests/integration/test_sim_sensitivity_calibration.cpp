@@ -114,6 +114,10 @@ TEST_CASE("the calibration mass weighs on the joints as its wrench says, and com
   CHECK((loaded.tau_sensor - unloaded.tau_sensor - expected).cwiseAbs().maxCoeff() < 1e-3);
   CHECK(expected.cwiseAbs().maxCoeff() > 2.0);
   CHECK(loaded.true_wrench.isZero());  // a known load, not the environment's
+  // Below the wrist sensor, which reads it as a load on the tool: MuJoCo's own sensor, converted.
+  CAPTURE(loaded.sensor_wrench.transpose(), weight.transpose());
+  CHECK((loaded.sensor_wrench - weight).cwiseAbs().maxCoeff() < 1e-3);
+  CHECK(unloaded.sensor_wrench.cwiseAbs().maxCoeff() < 1e-3);
   sim.reset();
   CHECK(sim.tool_load_mass() == 0.0);
   CHECK_THROWS_WITH(sim.set_tool_load(-1.0, offset), Catch::Contains("mass = -1"));

@@ -301,6 +301,7 @@ def test_the_calibration_mass_weighs_on_the_joints_as_its_wrench_says():
     np.testing.assert_allclose(read, expected, atol=1e-3)
     assert np.abs(expected).max() > 2.0
     np.testing.assert_array_equal(loaded.true_wrench, np.zeros(6))
+    np.testing.assert_allclose(loaded.sensor_wrench, weight, atol=1e-3)  # below the wrist sensor
     sim.reset()
     assert sim.tool_load_mass == 0.0
     with pytest.raises(ValueError, match="mass = -1"):
