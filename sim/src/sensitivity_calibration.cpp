@@ -87,7 +87,7 @@ void add_pose(Simulation& sim, const SensitivityCalibrationPlan& plan, std::size
 }
 
 // What the robot records at one instant of the swing: its readings, the tool Jacobian and pose, and
-// where the mass's centre is (the tool point's, without the mass).
+// where the mass's centre is (or would be, in the run without it).
 struct SwingSample {
   Reading reading;
   ArmJacobian jacobian;
