@@ -31,15 +31,11 @@ Vector6 load_wrench(const Pose<double>& tool, const SensitivityCalibrationPlan& 
   return wrench;
 }
 
-Vector3 load_centre(const Simulation& sim, const SensitivityCalibrationPlan& plan) {
-  const Pose<double> tool = sim.tool_pose();
+Vector3 load_centre(const Pose<double>& tool, const SensitivityCalibrationPlan& plan) {
   return tool.position + tool.orientation.toRotationMatrix() * plan.offset;
 }
 
-void require_no_contact(const Simulation& sim, const std::string& where) {
-  if (!sim.measurement().contact_wrench.isZero())
-    throw SimulationError("sensitivity calibration: " + where + " puts the tool in contact with the scene");
-}
+bool touches_scene(const Simulation& sim) { return !sim.measurement().contact_wrench.isZero(); }
 
 SimulationError pose_error(std::size_t index, const std::string& what) {
   return SimulationError("sensitivity calibration: poses[" + std::to_string(index) + "] " + what);
@@ -55,7 +51,8 @@ void hold(Simulation& sim, const SensitivityCalibrationPlan& plan, std::size_t i
   for (int i = 0; i < n; ++i) {
     sim.set_arm_velocities(plan.hold_gain * (pose - sim.arm_positions()));
     sim.step();
-    if (reading != nullptr) require_no_contact(sim, "poses[" + std::to_string(index) + "]");
+    if (reading != nullptr && touches_scene(sim))
+      throw pose_error(index, "puts the tool in contact with the scene");
     sum.measured += sim.measurement().tau_sensor;
     sum.model += sim.measurement().tau_model;
   }
@@ -86,17 +83,15 @@ void add_pose(Simulation& sim, const SensitivityCalibrationPlan& plan, std::size
     throw pose_error(index, "gives a tool Jacobian that is not finite");
 }
 
-// What the robot records at one instant of the swing: its readings, the tool Jacobian and pose, and
-// where the mass's centre is (or would be, in the run without it).
+// What the robot records at one instant of the swing: its readings, the tool Jacobian and pose.
 struct SwingSample {
   Reading reading;
   ArmJacobian jacobian;
   Pose<double> tool;
-  Vector3 centre;
 };
 
 // One run of the swing from rest, with or without the mass; one sample per control cycle, each of the
-// instant its measurement describes, plus the centre's position one cycle past the last.
+// instant its measurement describes, plus the tool's pose one cycle past the last.
 std::vector<SwingSample> swing(Simulation& sim, const SensitivityCalibrationPlan& plan,
                                const Coordinates& start, bool loaded) {
   const double omega = 2.0 * kPi / plan.swing_period;
@@ -110,7 +105,6 @@ std::vector<SwingSample> swing(Simulation& sim, const SensitivityCalibrationPlan
   std::vector<SwingSample> samples(static_cast<std::size_t>(n) + 1);
   for (int i = 0; i < n; ++i) {
     SwingSample& sample = samples[static_cast<std::size_t>(i)];
-    sample.centre = load_centre(sim, plan);
     sample.tool = sim.tool_pose();
     const double t = i * dt;
     ArmVector reference = plan.swing_pose, rate = ArmVector::Zero();
@@ -118,12 +112,13 @@ std::vector<SwingSample> swing(Simulation& sim, const SensitivityCalibrationPlan
     rate(0) = plan.swing_amplitude * omega * std::sin(omega * t);
     sim.set_arm_velocities(rate + plan.hold_gain * (reference - sim.arm_positions()));
     sim.step();
-    require_no_contact(sim, "the swing");
+    if (touches_scene(sim))
+      throw SimulationError("sensitivity calibration: the swing puts the tool in contact with the scene");
     sample.reading.measured = sim.measurement().tau_sensor;
     sample.reading.model = sim.measurement().tau_model;
     sample.jacobian = sim.measurement().jacobian;
   }
-  samples.back().centre = load_centre(sim, plan);
+  samples.back().tool = sim.tool_pose();
   return samples;
 }
 
@@ -136,8 +131,11 @@ void add_swing(Simulation& sim, const SensitivityCalibrationPlan& plan, const Co
   const std::vector<SwingSample> loaded = swing(sim, plan, start, true);
   sim.set_tool_load(0.0, Vector3::Zero());
   const double dt2 = sim.control_period() * sim.control_period();
+  std::vector<Vector3> centre;
+  centre.reserve(loaded.size());
+  for (const SwingSample& sample : loaded) centre.push_back(load_centre(sample.tool, plan));
   for (std::size_t i = 1; i + 1 < loaded.size(); ++i) {
-    const Vector3 acceleration = (loaded[i + 1].centre - 2.0 * loaded[i].centre + loaded[i - 1].centre) / dt2;
+    const Vector3 acceleration = (centre[i + 1] - 2.0 * centre[i] + centre[i - 1]) / dt2;
     const Vector6 wrench = load_wrench(loaded[i].tool, plan, acceleration);
     const Status added =
         calibration.add_pose(unloaded[i].reading, loaded[i].reading, loaded[i].jacobian, wrench);
