@@ -194,7 +194,7 @@ TEST_CASE("each pair weighs by the instants its readings average, as weighted le
     weighted_de += w * d.cwiseProduct(e);
     weighted_ee += w * e.cwiseAbs2();
   }
-  JointVector k;
+  JointVector k = JointVector::Zero();
   REQUIRE(calibration.fit(k).valid());
   CHECK((k - weighted_de.cwiseQuotient(weighted_ee)).cwiseAbs().maxCoeff() < 1e-12);
 }
