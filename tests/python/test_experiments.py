@@ -118,8 +118,78 @@ def test_calibrating_the_sensors_sensitivity_lowers_the_estimates_torque_error(t
     for key in ("torque_max_error_nm", "torque_rms_error_nm", "injected_torque_rms_error_nm"):
         assert all(np.less(runs["on"][key][1:], runs["off"][key][1:])), key
 
+def check_sweep_against_runs(sweep, summaries, on_disk):
+    """The sweep's statistics against the runs' own per-scenario blocks, which average the same trials."""
+    assert on_disk == json.loads(json.dumps(sweep))
+    for law, names in (("variable", ("scenario1", "scenario2", "scenario3")), ("fixed", ("scenario1_fixed",))):
+        blocks = [s[name] for s in summaries.values() for name in names]
+        trials = sum(b["trials"] for b in blocks)
+        assert sweep[law]["trials"] == trials and sweep[law]["successes"] == sum(b["successes"] for b in blocks)
+        for key in ("peak_ee_torque_nm", "peak_ee_torque_estimated_nm", "peak_ee_force_n"):
+            mean = sum(b[key][0] * b["trials"] for b in blocks) / trials
+            assert sweep[law][key]["mean"] == pytest.approx(mean, rel=1e-12), (law, key)
+            assert sweep[law][key]["min"] <= mean <= sweep[law][key]["max"], (law, key)
+        lo, hi = sweep[law]["scenario_mean_peak_ee_torque_nm"]
+        assert lo == min(b["peak_ee_torque_nm"][0] for b in blocks)
+        assert hi == max(b["peak_ee_torque_nm"][0] for b in blocks)
+    ratios = [s["fixed_to_variable_peak_force_ratio"] for s in summaries.values()]
+    assert sweep["fixed_to_variable_peak_force_ratio"]["mean"] == pytest.approx(np.mean(ratios), rel=1e-12)
+
+
+def synthetic_run(torques, estimates, ratio):
+    """A door.json with one trial per scenario, its peaks given (scenario 1-3, then the fixed law)."""
+    run = {"fixed_to_variable_peak_force_ratio": ratio}
+    for (name, _, _), torque, estimate in zip(door.SCENARIOS, torques, estimates):
+        trial = {"trial": 0, "success": torque is not None, "peak_ee_force_n": 10.0,
+                 "peak_ee_torque_nm": float("nan") if torque is None else torque,
+                 "peak_ee_torque_estimated_nm": float("nan") if estimate is None else estimate}
+        run[name] = {"per_trial": [trial], "peak_ee_torque_nm": [trial["peak_ee_torque_nm"], 0.0]}
+    return run
+
+
+def test_the_door_sweep_counts_single_trials_against_the_papers_bound():
+    runs = {0: synthetic_run([0.5, 0.7, 0.6, 0.4], [0.55, 0.65, 0.5, 0.45], 1.1),
+            3: synthetic_run([0.9, None, 0.62, 0.8], [0.6, None, 0.59, 0.7], 1.3)}
+    sweep = door.sweep_summary(runs)
+    assert sweep["seeds"] == [0, 3]
+    variable, fixed = sweep["variable"], sweep["fixed"]
+    # Six variable-law trials, one of which never reached D (no peak, not a success).
+    assert (variable["trials"], variable["successes"], variable["trials_reaching_d"]) == (6, 5, 5)
+    assert variable["peak_ee_torque_nm"] == pytest.approx({"mean": 3.32 / 5, "min": 0.5, "max": 0.9})
+    assert variable["trials_within_torque_bound"] == 2  # 0.5 and 0.6: the bound is "at most 0.6"
+    assert variable["trials_within_torque_bound_estimated"] == 4  # 0.55, 0.5, 0.6, 0.59
+    assert variable["scenario_mean_peak_ee_torque_nm"] == [0.5, 0.9]
+    assert fixed["peak_ee_torque_nm"] == pytest.approx({"mean": 0.6, "min": 0.4, "max": 0.8})
+    assert (fixed["trials_within_torque_bound"], fixed["trials_within_torque_bound_estimated"]) == (1, 1)
+    assert sweep["fixed_to_variable_peak_force_ratio"] == pytest.approx({"mean": 1.2, "min": 1.1, "max": 1.3})
+    table = door.sweep_table(sweep)
+    assert "2 seeds (0-3)" in table and "| variable | 5/6 | 0.66 (0.50-0.90) | 2 of 5 |" in table
+
+
+def test_door_sweep_seeds_are_parsed_and_bad_lists_refused():
+    assert experiments.parse_seeds("0-3") == [0, 1, 2, 3]
+    assert experiments.parse_seeds("1,4, 7") == [1, 4, 7]
+    assert experiments.parse_seeds("0-1,5") == [0, 1, 5]
+    for bad, message in (("5-3", "'5-3' is empty"), ("a", "expected a list"), ("1,,2", "expected a list")):
+        with pytest.raises(ValueError, match=message):
+            experiments.parse_seeds(bad)
+    with pytest.raises(ValueError, match="at least one seed"):
+        experiments.run_door_sweep("unused", [])
+    from vamm.experiments.__main__ import main
+
+    for argv in (["estimation", "--out", "unused", "--seeds", "0-1"], ["door", "--out", "unused", "--seeds", "x"],
+                 ["door", "--out", "unused", "--seeds", "0-1", "--demo"]):
+        with pytest.raises(SystemExit) as exit_info:
+            main(argv)
+        assert exit_info.value.code == 2, argv
+
+
 def test_door_one_trial_per_scenario(tmp_path):
-    summary = experiments.run("door", tmp_path, trials=1, seed=4, jobs=2, progress=False)
+    # Run as a sweep over the one seed: the run in seed4/ is the single run, the sweep's statistics follow.
+    sweep = experiments.run_door_sweep(tmp_path, [4], trials=1, jobs=2, progress=False)
+    summary = json.loads((tmp_path / "seed4" / "door.json").read_text())
+    check_sweep_against_runs(sweep, {4: summary}, json.loads((tmp_path / "door_sweep.json").read_text()))
+    tmp_path = tmp_path / "seed4"
     on_disk = json.loads((tmp_path / "door.json").read_text())
     assert on_disk["trials_per_scenario"] == 1
     for name in ("scenario1", "scenario2", "scenario3", "scenario1_fixed"):

@@ -4,8 +4,9 @@ Figs. 13-15). Each writes ``<out>/<name>.json``, per-trial logs (NPZ) and PNG fi
 summary. Trials run through any ``concurrent.futures.Executor`` (a process pool by default); the same
 seed gives the same results whatever the executor. Parameters: ``config.py`` next to this file.
 
-    from vamm.experiments import run
+    from vamm.experiments import run, run_door_sweep
     summary = run("door", "results", trials=4, seed=1, executor=my_cluster_executor)
+    sweep = run_door_sweep("sweep", range(10), trials=4)  # sweep/seed0 ... seed9, sweep/door_sweep.json
 """
 
 import pathlib
@@ -37,6 +38,37 @@ def run(name, out, trials=None, seed=1, executor=None, jobs=None, config=None, d
     trials = trials or default_trials(name, config)
     return _module(name).run(config, out, trials, seed, executor=executor, jobs=jobs, duration_s=duration_s,
                              progress=progress)
+
+
+def run_door_sweep(out, seeds, trials=None, executor=None, jobs=None, config=None, progress=True):
+    """The door experiment once per seed, each into ``<out>/seed<S>`` exactly as a single run there, then
+    statistics over their single trials (``door.sweep_summary``) into ``<out>/door_sweep.json``."""
+    from . import door
+
+    out = pathlib.Path(out)
+    seeds = list(seeds)
+    if not seeds:
+        raise ValueError("a door sweep needs at least one seed")
+    summaries = {seed: run("door", out / f"seed{seed}", trials=trials, seed=seed, executor=executor, jobs=jobs,
+                           config=config, progress=progress) for seed in seeds}
+    sweep = door.sweep_summary(summaries)
+    common.write_json(out / "door_sweep.json", sweep)
+    return sweep
+
+
+def parse_seeds(text):
+    """'0-9' (inclusive), '1,4,7' or a mix ('0-2,5') as a list of ints; ValueError naming the text."""
+    seeds = []
+    for part in text.split(","):
+        first, _, last = part.strip().partition("-")
+        try:
+            span = range(int(first), int(last or first) + 1)
+        except ValueError:
+            raise ValueError(f"seeds {text!r}: expected a list such as '0-9' or '1,4,7'") from None
+        if not span:
+            raise ValueError(f"seeds {text!r}: the range {part.strip()!r} is empty")
+        seeds.extend(span)
+    return seeds
 
 
 def table(name, summary):

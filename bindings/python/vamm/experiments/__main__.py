@@ -1,10 +1,11 @@
-"""python -m vamm.experiments NAME --out DIR [--trials N] [--seed S] [--jobs J] [--demo] [--config FILE] [--video]"""
+"""python -m vamm.experiments NAME --out DIR [--trials N] [--seed S | --seeds LIST] [--jobs J] [--demo]
+[--config FILE] [--video]"""
 
 import argparse
 import sys
 import time
 
-from . import NAMES, run, table
+from . import NAMES, parse_seeds, run, run_door_sweep, table
 from .common import load_config
 
 
@@ -15,6 +16,9 @@ def main(argv=None):
     parser.add_argument("--out", required=True, help="directory for the JSON, logs and figures")
     parser.add_argument("--trials", type=int, default=None, help="trials (per scenario); default: config")
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--seeds", default=None,
+                        help="door only: run once per seed (e.g. 0-9 or 1,4,7) into DIR/seed<S>, and write "
+                             "statistics over their single trials to DIR/door_sweep.json")
     parser.add_argument("--jobs", type=int, default=None, help="worker processes (default: CPU count)")
     parser.add_argument("--duration", type=float, default=None,
                         help="shorter trials for a quick check (s); default: the paper's lengths")
@@ -25,6 +29,8 @@ def main(argv=None):
                              "hand-guiding) into DIR/video, replayed from the trial logs")
     args = parser.parse_args(argv)
     config = load_config(args.config)
+    if args.seeds is not None:
+        return sweep(args, config, parser)
     names = NAMES if args.name == "all" else [args.name]
     trials = 1 if args.demo else args.trials
     for name in names:
@@ -44,6 +50,22 @@ def main(argv=None):
             if min(rates) < 1.0:
                 print("\ndemo: a door trial failed")
                 return 1
+    return 0
+
+
+def sweep(args, config, parser):
+    if args.name != "door" or args.demo or args.video or args.duration is not None:
+        parser.error("--seeds runs the door experiment only, without --demo, --video or --duration")
+    try:
+        seeds = parse_seeds(args.seeds)
+    except ValueError as error:
+        parser.error(str(error))
+    from . import door
+
+    start = time.monotonic()
+    summary = run_door_sweep(args.out, seeds, trials=args.trials, jobs=args.jobs, config=config)
+    print(f"\n## door over seeds {args.seeds} ({time.monotonic() - start:.0f} s wall; results in {args.out})\n")
+    print(door.sweep_table(summary))
     return 0
 
 

@@ -32,6 +32,11 @@ METRICS = ["peak_mb_error_mm", "rms_mb_error_mm", "peak_ee_force_n", "peak_ee_to
            "peak_ee_force_estimated_n", "peak_ee_torque_estimated_nm", "peak_ee_force_whole_trial_n",
            "peak_ee_torque_whole_trial_nm",
            "min_arm_sigma_de", "duration_s"]
+# Kept per trial in door.json (its "per_trial" lists), so that sweeps over seeds count single trials.
+PER_TRIAL_METRICS = ["peak_ee_force_n", "peak_ee_torque_nm", "peak_ee_torque_estimated_nm", "min_arm_sigma_de",
+                     "door_angle_rad", "grasp_attempts"]
+# The paper's bounds on the door task (Sec. 4.3: peak force under 30 N, torque under 0.6 N m).
+PAPER_PEAK_FORCE_N, PAPER_PEAK_TORQUE_NM = 30.0, 0.6
 # Phase E in the door's own axes (push_decomposition).
 PUSH_METRICS = ["push_force_tangential_n", "push_force_radial_n", "push_force_vertical_n",
                 "push_torque_lever_axis_nm", "push_torque_vertical_nm", "push_estimate_error_lever_axis_nm",
@@ -598,6 +603,8 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
         block["base_travel_m"] = np.mean([r["metrics"]["base_travel_m"] for r in mine], axis=0).tolist()
         failure_keys = ("grasped", "latch_released", "finished", "final_phase", "grasp_attempts")
         block["failures"] = [{k: r["metrics"][k] for k in failure_keys} for r in mine if not r["success"]]
+        block["per_trial"] = [{"trial": r["trial"], "success": bool(r["success"]),
+                               **{k: r["metrics"][k] for k in PER_TRIAL_METRICS}} for r in mine]
         summary[name] = block
     variable = summary["scenario1"]["peak_ee_force_n"][0]
     summary["fixed_to_variable_peak_force_ratio"] = summary["scenario1_fixed"]["peak_ee_force_n"][0] / variable
@@ -776,3 +783,65 @@ def table(summary):
     lines.append("correlation over the trials of the least arm sigma_min in D-E with the peak D-E torque: "
                  f"{summary['peak_torque_arm_sigma_correlation']:.2f}")
     return f"Table 5 ({summary['trials_per_scenario']} trials per scenario, mean ± std)\n\n" + "\n".join(lines)
+
+
+def sweep_summary(summaries):
+    """Statistics over single trials of door runs at several seeds ({seed: door.json content}): per law,
+    the successes and the D-E peaks of every trial, how many stay within the paper's torque bound (true
+    and as the estimate reads it), and the per-seed spread of the scenario means and of the fixed /
+    variable force ratio."""
+    laws = {}
+    for summary in summaries.values():
+        for name, _, law in SCENARIOS:
+            laws.setdefault(law, []).extend(summary[name]["per_trial"])
+    result = {"seeds": sorted(summaries), "paper_peak_torque_nm": PAPER_PEAK_TORQUE_NM}
+    for law, rows in laws.items():
+        torque = np.array([r["peak_ee_torque_nm"] for r in rows], dtype=float)
+        estimated = np.array([r["peak_ee_torque_estimated_nm"] for r in rows], dtype=float)
+        force = np.array([r["peak_ee_force_n"] for r in rows], dtype=float)
+        reached = np.isfinite(torque)  # a trial that never reached D has no D-E peak
+        scenario_means = [s[name]["peak_ee_torque_nm"][0] for s in summaries.values()
+                          for name, _, scenario_law in SCENARIOS if scenario_law == law]
+        result[law] = {
+            "trials": len(rows), "successes": int(sum(r["success"] for r in rows)),
+            "trials_reaching_d": int(reached.sum()),
+            "peak_ee_torque_nm": _spread(torque[reached]),
+            "trials_within_torque_bound": int((torque[reached] <= PAPER_PEAK_TORQUE_NM).sum()),
+            "peak_ee_torque_estimated_nm": _spread(estimated[reached]),
+            "trials_within_torque_bound_estimated": int((estimated[reached] <= PAPER_PEAK_TORQUE_NM).sum()),
+            "peak_ee_force_n": _spread(force[reached]),
+            "scenario_mean_peak_ee_torque_nm": [float(np.nanmin(scenario_means)), float(np.nanmax(scenario_means))],
+        }
+    ratios = np.array([s["fixed_to_variable_peak_force_ratio"] for s in summaries.values()], dtype=float)
+    result["fixed_to_variable_peak_force_ratio"] = _spread(ratios)
+    return result
+
+
+def _spread(values):
+    """{mean, min, max} of an array (nan when empty)."""
+    if values.size == 0:
+        return {"mean": float("nan"), "min": float("nan"), "max": float("nan")}
+    return {"mean": float(values.mean()), "min": float(values.min()), "max": float(values.max())}
+
+
+def sweep_table(sweep):
+    bound = sweep["paper_peak_torque_nm"]
+    seeds = sweep["seeds"]
+    lines = [f"Door runs over {len(seeds)} seeds ({seeds[0]}-{seeds[-1]}), single trials",
+             "", "| law | successes | peak D-E torque [N m] mean (min-max) | at or below "
+             f"{bound} N m | as the estimate reads it | per scenario and seed | peak D-E force [N] |",
+             "|---|---|---|---|---|---|---|"]
+    for law in ("variable", "fixed"):
+        if law not in sweep:
+            continue
+        b = sweep[law]
+        t, e, f = b["peak_ee_torque_nm"], b["peak_ee_torque_estimated_nm"], b["peak_ee_force_n"]
+        lo, hi = b["scenario_mean_peak_ee_torque_nm"]
+        lines.append(f"| {law} | {b['successes']}/{b['trials']} | {t['mean']:.2f} ({t['min']:.2f}-{t['max']:.2f}) | "
+                     f"{b['trials_within_torque_bound']} of {b['trials_reaching_d']} | {e['mean']:.2f} "
+                     f"({b['trials_within_torque_bound_estimated']} at or below) | {lo:.2f}-{hi:.2f} | "
+                     f"{f['mean']:.1f} |")
+    r = sweep["fixed_to_variable_peak_force_ratio"]
+    lines.append(f"\nfixed / variable peak force (scenario 1) per seed: {r['min']:.2f}-{r['max']:.2f}, "
+                 f"{r['mean']:.2f} on average")
+    return "\n".join(lines)
