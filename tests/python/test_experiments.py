@@ -129,9 +129,9 @@ def check_sweep_against_runs(sweep, summaries, on_disk):
             mean = sum(b[key][0] * b["trials"] for b in blocks) / trials
             assert sweep[law][key]["mean"] == pytest.approx(mean, rel=1e-12), (law, key)
             assert sweep[law][key]["min"] <= mean <= sweep[law][key]["max"], (law, key)
-        lo, hi = sweep[law]["scenario_mean_peak_ee_torque_nm"]
-        assert lo == min(b["peak_ee_torque_nm"][0] for b in blocks)
-        assert hi == max(b["peak_ee_torque_nm"][0] for b in blocks)
+        for key in ("peak_ee_torque_nm", "peak_ee_torque_estimated_nm"):
+            lo, hi = sweep[law][f"scenario_mean_{key}"]
+            assert (lo, hi) == (min(b[key][0] for b in blocks), max(b[key][0] for b in blocks)), (law, key)
     ratios = [s["fixed_to_variable_peak_force_ratio"] for s in summaries.values()]
     assert sweep["fixed_to_variable_peak_force_ratio"]["mean"] == pytest.approx(np.mean(ratios), rel=1e-12)
 
@@ -143,7 +143,8 @@ def synthetic_run(torques, estimates, ratio):
         trial = {"trial": 0, "success": torque is not None, "peak_ee_force_n": 10.0,
                  "peak_ee_torque_nm": float("nan") if torque is None else torque,
                  "peak_ee_torque_estimated_nm": float("nan") if estimate is None else estimate}
-        run[name] = {"per_trial": [trial], "peak_ee_torque_nm": [trial["peak_ee_torque_nm"], 0.0]}
+        run[name] = {"per_trial": [trial], "peak_ee_torque_nm": [trial["peak_ee_torque_nm"], 0.0],
+                     "peak_ee_torque_estimated_nm": [trial["peak_ee_torque_estimated_nm"], 0.0]}
     return run
 
 
@@ -158,12 +159,14 @@ def test_the_door_sweep_counts_single_trials_against_the_papers_bound():
     assert variable["peak_ee_torque_nm"] == pytest.approx({"mean": 3.32 / 5, "min": 0.5, "max": 0.9})
     assert variable["trials_within_torque_bound"] == 2  # 0.5 and 0.6: the bound is "at most 0.6"
     assert variable["trials_within_torque_bound_estimated"] == 4  # 0.55, 0.5, 0.6, 0.59
-    assert variable["scenario_mean_peak_ee_torque_nm"] == [0.5, 0.9]
+    assert variable["scenario_mean_peak_ee_torque_nm"] == [0.5, 0.9]  # the trial without a peak left out
+    assert variable["scenario_mean_peak_ee_torque_estimated_nm"] == [0.5, 0.65]
     assert fixed["peak_ee_torque_nm"] == pytest.approx({"mean": 0.6, "min": 0.4, "max": 0.8})
     assert (fixed["trials_within_torque_bound"], fixed["trials_within_torque_bound_estimated"]) == (1, 1)
     assert sweep["fixed_to_variable_peak_force_ratio"] == pytest.approx({"mean": 1.2, "min": 1.1, "max": 1.3})
     table = door.sweep_table(sweep)
-    assert "2 seeds (0-3)" in table and "| variable | 5/6 | 0.66 (0.50-0.90) | 2 of 5 |" in table
+    assert "2 seeds (0, 3)" in table and "| variable | 5/6 | 0.66 (0.50-0.90) | 2 of 5 |" in table
+    assert "3 seeds (2-4)" in door.sweep_table(door.sweep_summary({seed: runs[0] for seed in (4, 2, 3)}))
 
 
 def test_door_sweep_seeds_are_parsed_and_bad_lists_refused():

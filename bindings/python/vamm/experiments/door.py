@@ -35,8 +35,8 @@ METRICS = ["peak_mb_error_mm", "rms_mb_error_mm", "peak_ee_force_n", "peak_ee_to
 # Kept per trial in door.json (its "per_trial" lists), so that sweeps over seeds count single trials.
 PER_TRIAL_METRICS = ["peak_ee_force_n", "peak_ee_torque_nm", "peak_ee_torque_estimated_nm", "min_arm_sigma_de",
                      "door_angle_rad", "grasp_attempts"]
-# The paper's bounds on the door task (Sec. 4.3: peak force under 30 N, torque under 0.6 N m).
-PAPER_PEAK_FORCE_N, PAPER_PEAK_TORQUE_NM = 30.0, 0.6
+# The paper's bound on the door task's torque (Sec. 4.3: below 0.6 N m throughout).
+PAPER_PEAK_TORQUE_NM = 0.6
 # Phase E in the door's own axes (push_decomposition).
 PUSH_METRICS = ["push_force_tangential_n", "push_force_radial_n", "push_force_vertical_n",
                 "push_torque_lever_axis_nm", "push_torque_vertical_nm", "push_estimate_error_lever_axis_nm",
@@ -800,8 +800,7 @@ def sweep_summary(summaries):
         estimated = np.array([r["peak_ee_torque_estimated_nm"] for r in rows], dtype=float)
         force = np.array([r["peak_ee_force_n"] for r in rows], dtype=float)
         reached = np.isfinite(torque)  # a trial that never reached D has no D-E peak
-        scenario_means = [s[name]["peak_ee_torque_nm"][0] for s in summaries.values()
-                          for name, _, scenario_law in SCENARIOS if scenario_law == law]
+        blocks = [s[name] for s in summaries.values() for name, _, of_law in SCENARIOS if of_law == law]
         result[law] = {
             "trials": len(rows), "successes": int(sum(r["success"] for r in rows)),
             "trials_reaching_d": int(reached.sum()),
@@ -810,11 +809,19 @@ def sweep_summary(summaries):
             "peak_ee_torque_estimated_nm": _spread(estimated[reached]),
             "trials_within_torque_bound_estimated": int((estimated[reached] <= PAPER_PEAK_TORQUE_NM).sum()),
             "peak_ee_force_n": _spread(force[reached]),
-            "scenario_mean_peak_ee_torque_nm": [float(np.nanmin(scenario_means)), float(np.nanmax(scenario_means))],
+            "scenario_mean_peak_ee_torque_nm": _range(b["peak_ee_torque_nm"][0] for b in blocks),
+            "scenario_mean_peak_ee_torque_estimated_nm":
+                _range(b["peak_ee_torque_estimated_nm"][0] for b in blocks),
         }
     ratios = np.array([s["fixed_to_variable_peak_force_ratio"] for s in summaries.values()], dtype=float)
     result["fixed_to_variable_peak_force_ratio"] = _spread(ratios)
     return result
+
+
+def _range(values):
+    """[least, largest] of the finite values."""
+    values = np.asarray(list(values), dtype=float)
+    return [float(np.nanmin(values)), float(np.nanmax(values))]
 
 
 def _spread(values):
@@ -827,9 +834,12 @@ def _spread(values):
 def sweep_table(sweep):
     bound = sweep["paper_peak_torque_nm"]
     seeds = sweep["seeds"]
-    lines = [f"Door runs over {len(seeds)} seeds ({seeds[0]}-{seeds[-1]}), single trials",
+    contiguous = seeds == list(range(seeds[0], seeds[-1] + 1))
+    listed = f"{seeds[0]}-{seeds[-1]}" if contiguous and len(seeds) > 1 else ", ".join(map(str, seeds))
+    lines = [f"Door runs over {len(seeds)} seeds ({listed}), single trials",
              "", "| law | successes | peak D-E torque [N m] mean (min-max) | at or below "
-             f"{bound} N m | as the estimate reads it | per scenario and seed | peak D-E force [N] |",
+             f"{bound} N m | as the estimate reads it: mean (at or below; per scenario and seed) | "
+             "true, per scenario and seed | peak D-E force [N] |",
              "|---|---|---|---|---|---|---|"]
     for law in ("variable", "fixed"):
         if law not in sweep:
@@ -837,10 +847,11 @@ def sweep_table(sweep):
         b = sweep[law]
         t, e, f = b["peak_ee_torque_nm"], b["peak_ee_torque_estimated_nm"], b["peak_ee_force_n"]
         lo, hi = b["scenario_mean_peak_ee_torque_nm"]
+        elo, ehi = b["scenario_mean_peak_ee_torque_estimated_nm"]
         lines.append(f"| {law} | {b['successes']}/{b['trials']} | {t['mean']:.2f} ({t['min']:.2f}-{t['max']:.2f}) | "
                      f"{b['trials_within_torque_bound']} of {b['trials_reaching_d']} | {e['mean']:.2f} "
-                     f"({b['trials_within_torque_bound_estimated']} at or below) | {lo:.2f}-{hi:.2f} | "
-                     f"{f['mean']:.1f} |")
+                     f"({b['trials_within_torque_bound_estimated']} at or below; {elo:.2f}-{ehi:.2f}) | "
+                     f"{lo:.2f}-{hi:.2f} | {f['mean']:.1f} |")
     r = sweep["fixed_to_variable_peak_force_ratio"]
     lines.append(f"\nfixed / variable peak force (scenario 1) per seed: {r['min']:.2f}-{r['max']:.2f}, "
                  f"{r['mean']:.2f} on average")
