@@ -790,17 +790,16 @@ def sweep_summary(summaries):
     the successes and the D-E peaks of every trial, how many stay within the paper's torque bound (true
     and as the estimate reads it), and the per-seed spread of the scenario means and of the fixed /
     variable force ratio."""
-    laws = {}
+    blocks_of_law = {}
     for summary in summaries.values():
         for name, _, law in SCENARIOS:
-            laws.setdefault(law, []).extend(summary[name]["per_trial"])
+            blocks_of_law.setdefault(law, []).append(summary[name])
     result = {"seeds": sorted(summaries), "paper_peak_torque_nm": PAPER_PEAK_TORQUE_NM}
-    for law, rows in laws.items():
-        torque = np.array([r["peak_ee_torque_nm"] for r in rows], dtype=float)
-        estimated = np.array([r["peak_ee_torque_estimated_nm"] for r in rows], dtype=float)
-        force = np.array([r["peak_ee_force_n"] for r in rows], dtype=float)
+    for law, blocks in blocks_of_law.items():
+        rows = [row for block in blocks for row in block["per_trial"]]
+        torque, estimated, force = (np.array([r[key] for r in rows], dtype=float) for key in
+                                    ("peak_ee_torque_nm", "peak_ee_torque_estimated_nm", "peak_ee_force_n"))
         reached = np.isfinite(torque)  # a trial that never reached D has no D-E peak
-        blocks = [s[name] for s in summaries.values() for name, _, of_law in SCENARIOS if of_law == law]
         result[law] = {
             "trials": len(rows), "successes": int(sum(r["success"] for r in rows)),
             "trials_reaching_d": int(reached.sum()),
