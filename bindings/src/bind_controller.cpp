@@ -30,6 +30,8 @@ using Gain = std::variant<double, Eigen::VectorXd>;
 // bindings, so it cannot be a default argument object here).
 using OptionalDamping = std::optional<AdaptiveDamping<double>>;
 using OptionalConditioning = std::optional<ArmConditioning<double>>;
+using JointRange = JointRangeKeeping<double>;
+using OptionalJointRange = std::optional<JointRange>;
 
 // One cycle's report with dynamic sizes, whatever the base-task rows.
 struct PyControllerReport {
@@ -144,7 +146,8 @@ std::unique_ptr<AnyController> make_with_rows(const Model_& model,
                                               const std::vector<int>& rows, const Gain& ee_gain,
                                               const Gain& base_gain, const OptionalDamping& ee_damping,
                                               const OptionalDamping& base_damping,
-                                              const OptionalConditioning& arm_conditioning) {
+                                              const OptionalConditioning& arm_conditioning,
+                                              const OptionalJointRange& joint_range) {
   using C = Controller<Model_, Law_, Rows_>;
   typename C::Config config;
   config.admittance = admittance;
@@ -154,6 +157,7 @@ std::unique_ptr<AnyController> make_with_rows(const Model_& model,
   config.ee_damping = ee_damping.value_or(default_ee_damping<double>());
   config.base_damping = base_damping.value_or(default_base_damping<double>());
   config.arm_conditioning = arm_conditioning.value_or(ArmConditioning<double>{});
+  config.joint_range = joint_range.value_or(JointRange{});
   return std::make_unique<ControllerAdapter<C>>(model, config);
 }
 
@@ -163,13 +167,14 @@ std::unique_ptr<AnyController> make_controller(const Model_& model,
                                                const std::vector<int>& rows, const Gain& ee_gain,
                                                const Gain& base_gain, const OptionalDamping& ee_damping,
                                                const OptionalDamping& base_damping,
-                                               const OptionalConditioning& arm_conditioning) {
+                                               const OptionalConditioning& arm_conditioning,
+                                               const OptionalJointRange& joint_range) {
   if (rows.size() == 2)
     return make_with_rows<Model_, Law_, 2>(model, admittance, rows, ee_gain, base_gain, ee_damping,
-                                           base_damping, arm_conditioning);
+                                           base_damping, arm_conditioning, joint_range);
   if (rows.size() == 3)
     return make_with_rows<Model_, Law_, 3>(model, admittance, rows, ee_gain, base_gain, ee_damping,
-                                           base_damping, arm_conditioning);
+                                           base_damping, arm_conditioning, joint_range);
   throw Error("base_rows: " + std::to_string(rows.size()) +
               " rows given, expected 2 (x, y) or 3 (x, y, theta)");
 }
@@ -182,7 +187,8 @@ void def_init(py::class_<AnyController>& cls,
   const auto rest =
       std::make_tuple(py::arg("base_rows") = std::vector<int>{0, 1}, py::arg("ee_tracking_gain") = Gain(40.0),
                       py::arg("base_tracking_gain") = Gain(20.0), py::arg("ee_damping") = py::none(),
-                      py::arg("base_damping") = py::none(), py::arg("arm_conditioning") = py::none());
+                      py::arg("base_damping") = py::none(), py::arg("arm_conditioning") = py::none(),
+                      py::arg("joint_range") = py::none());
   std::apply(
       [&](const auto&... tail) {
         if (default_admittance)
@@ -219,7 +225,7 @@ void bind_controller(py::module_& m) {
       .def_readonly("ee", &PyControllerReport::ee, "LevelReport of the EE level")
       .def_readonly("base", &PyControllerReport::base, "LevelReport of the base level")
       .def_readonly("secondary", &PyControllerReport::secondary,
-                    "LevelReport of the arm-conditioning level (its scale), while it is on")
+                    "LevelReport of the third level (arm conditioning, joint ranges), while it is on")
       .def_readonly("arm_log_manipulability", &PyControllerReport::arm_log_manipulability,
                     "m = 1/2 log det(J J^T + lambda^2 I) of the arm, while the conditioning is on")
       .def_readonly("velocity_limited", &PyControllerReport::velocity_limited);
@@ -240,6 +246,37 @@ void bind_controller(py::module_& m) {
       .def_readonly("damping", &ArmConditioning<double>::damping, "lambda of m")
       .def_property_readonly("enabled", &ArmConditioning<double>::enabled);
 
+  py::class_<JointRange>(
+      m, "JointRangeKeeping",
+      "Beyond the paper: preferred ranges of the arm joints, kept by the third level below both tasks:\n"
+      "v_0,i = gain (clamp(q_i, lower_i, upper_i) - q_i), zero inside the range. -inf / inf leave a side\n"
+      "free. E.g. a lower bound on joint 4 a little above 0 keeps the elbow bent the way it starts when a\n"
+      "task pulls the arm to its stretch. gain in 1/s; 0 is off.")
+      .def(py::init([](const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, double gain) {
+             JointRange range;
+             range.lower = lower;
+             range.upper = upper;
+             range.gain = gain;
+             require(range.validate());
+             return range;
+           }),
+           py::arg("lower"), py::arg("upper"), py::arg("gain"))
+      .def_readonly("lower", &JointRange::lower, "rad per arm joint (-inf: free)")
+      .def_readonly("upper", &JointRange::upper, "rad per arm joint (inf: free)")
+      .def_readonly("gain", &JointRange::gain, "1/s")
+      .def_property_readonly("enabled", &JointRange::enabled)
+      .def(
+          "velocity",
+          [](const JointRange& range, const Eigen::VectorXd& q) {
+            if (q.size() != range.lower.size())
+              throw Error("q has " + std::to_string(q.size()) + " entries, expected " +
+                          std::to_string(range.lower.size()));
+            Eigen::VectorXd v = Eigen::VectorXd::Zero(q.size());
+            range.add_velocity(q, v);
+            return v;
+          },
+          py::arg("q"), "v_0 on the arm joints at joint positions q.");
+
   py::class_<AnyController> cls(
       m, "Controller",
       "One control cycle: f_ext -> gain law -> admittance (eq. 10, 11) -> PD task velocities (eq. 9) ->\n"
@@ -247,7 +284,8 @@ void bind_controller(py::module_& m) {
       "input velocity limits. The gain law follows the type of `admittance`: AdmittanceGains (fixed,\n"
       "default Table 2), VariableParameters (eq. 13-17) or EnergyTankParameters. base_rows selects x_b\n"
       "from q_b = [x, y, theta]: [0, 1] (Sec. 4.2) or [0, 1, 2] (base pose held). arm_conditioning\n"
-      "(vamm.ArmConditioning, default off) adds a third level below both tasks.");
+      "(vamm.ArmConditioning) and joint_range (vamm.JointRangeKeeping), both off by default, add a third\n"
+      "level below both tasks.");
   def_inits<MecanumBased>(cls);
   def_inits<DifferentialDriveBased>(cls);
   def_inits<OmniBased>(cls);

@@ -6,7 +6,7 @@
 //   3. prioritized resolution (eq. 5, 6) with J = [J_b G, J_m] (eq. 1) and [G_b, 0] (eq. 3)
 //   4. v = [wheel speeds; arm joint speeds], within the model's velocity limits
 // Beyond the paper, an optional third level below the two tasks moves the arm up the gradient of its
-// log-manipulability (ArmConditioning).
+// log-manipulability (ArmConditioning) and back into preferred joint ranges (JointRangeKeeping).
 // The eq. 9 gains are named tracking gains here, distinct from the admittance stiffness of eq. 10-11.
 #include <Eigen/Core>
 #include <cmath>
@@ -15,6 +15,7 @@
 
 #include "vamm/admittance.hpp"
 #include "vamm/error.hpp"
+#include "vamm/joint_range.hpp"
 #include "vamm/manipulability.hpp"
 #include "vamm/mobile_manipulator.hpp"
 #include "vamm/pose.hpp"
@@ -97,7 +98,7 @@ struct ArmConditioning {
   }
 };
 
-template <typename Scalar_, typename GainLaw_, int BaseRows_>
+template <typename Scalar_, typename GainLaw_, int BaseRows_, int ArmJoints_ = Eigen::Dynamic>
 struct ControllerConfig {
   using Scalar = Scalar_;
   // K_e of eq. 9 per task row [x, y, z, rx, ry, rz] and K_b per base-task row; Sec. 4.2 uses 40 and 20.
@@ -109,6 +110,7 @@ struct ControllerConfig {
   AdaptiveDamping<Scalar> base_damping = default_base_damping<Scalar>();
   typename GainLaw_::Parameters admittance = default_gain_parameters(static_cast<const GainLaw_*>(nullptr));
   ArmConditioning<Scalar> arm_conditioning;
+  JointRangeKeeping<Scalar, ArmJoints_> joint_range;  // shares the third level with arm_conditioning
 
   Validation validate() const noexcept {
     for (int i = 0; i < 6; ++i)
@@ -126,8 +128,13 @@ struct ControllerConfig {
     if (!ee) return ee;
     const Validation base = base_damping.validate("base_damping.threshold", "base_damping.max_damping");
     if (!base) return base;
-    return arm_conditioning.validate();
+    const Validation conditioning = arm_conditioning.validate();
+    if (!conditioning) return conditioning;
+    return joint_range.validate();
   }
+
+  // The third level's v_0 is computed only while one of its terms is on.
+  bool secondary_enabled() const noexcept { return arm_conditioning.enabled() || joint_range.enabled(); }
 };
 
 // What one cycle computed, for logging and tests.
@@ -153,7 +160,7 @@ class Controller {
   static constexpr int kInputs = Model::kInputs;
   static constexpr int kCoordinates = Model::kCoordinates;
   static constexpr int kBaseRows = BaseRows_;
-  using Config = ControllerConfig<Scalar, GainLaw, BaseRows_>;
+  using Config = ControllerConfig<Scalar, GainLaw, BaseRows_, Model::kArmJoints>;
   using Report = ControllerReport<Scalar, kInputs, BaseRows_>;
   using Inputs = Eigen::Matrix<Scalar, kInputs, 1>;
   using BaseTask = Eigen::Matrix<Scalar, BaseRows_, 1>;
@@ -177,8 +184,9 @@ class Controller {
   }
 
   Validation validate() const noexcept {
-    const Validation checks[] = {model_.validate(), config_.validate(), admittance_.validate(),
-                                 resolution_.validate()};
+    const Validation checks[] = {model_.validate(), config_.validate(),
+                                 config_.joint_range.validate_for(model_.arm_joints()),
+                                 admittance_.validate(), resolution_.validate()};
     for (const Validation& v : checks)
       if (!v) return v;
     return {};
@@ -225,8 +233,8 @@ class Controller {
         base_reference_rate + config_.base_tracking_gain.cwiseProduct(report_.base_error);
     model_.base_task_jacobian(config_.base_rows, base_jacobian_);
 
-    if (config_.arm_conditioning.enabled()) {
-      status = update_secondary_velocity();
+    if (config_.secondary_enabled()) {
+      status = update_secondary_velocity(q.tail(model_.arm_joints()));
       if (ok(status))
         status = resolution_.solve(model_.ee_jacobian(), base_jacobian_, report_.ee_task_velocity,
                                    report_.base_task_velocity, secondary_velocity_);
@@ -268,14 +276,20 @@ class Controller {
     return true;
   }
 
-  // v_0 = [0; gain dm/dq_m] of ArmConditioning, from the arm's Jacobian at this cycle's q.
-  Status update_secondary_velocity() noexcept {
-    const ArmConditioning<Scalar>& conditioning = config_.arm_conditioning;
-    const Status status = log_manipulability(model_.arm().jacobian(), conditioning.damping,
-                                             report_.arm_log_manipulability, arm_gradient_);
-    if (!ok(status)) return status;
+  // v_0 = [0; gain dm/dq_m + the joint-range term] of ArmConditioning and JointRangeKeeping, from the
+  // arm's Jacobian and joint positions q_m at this cycle's q.
+  template <typename DerivedQ>
+  Status update_secondary_velocity(const Eigen::MatrixBase<DerivedQ>& arm_q) noexcept {
     secondary_velocity_.setZero();
-    secondary_velocity_.tail(model_.arm_joints()) = conditioning.gain * arm_gradient_;
+    auto arm_velocity = secondary_velocity_.tail(model_.arm_joints());
+    const ArmConditioning<Scalar>& conditioning = config_.arm_conditioning;
+    if (conditioning.enabled()) {
+      const Status status = log_manipulability(model_.arm().jacobian(), conditioning.damping,
+                                               report_.arm_log_manipulability, arm_gradient_);
+      if (!ok(status)) return status;
+      arm_velocity = conditioning.gain * arm_gradient_;
+    }
+    if (config_.joint_range.enabled()) config_.joint_range.add_velocity(arm_q, arm_velocity);
     return Status::Ok;
   }
 

@@ -357,6 +357,19 @@ TEST_CASE("step() allocates nothing for a fixed-size model") {
   CHECK(conditioned_status == vamm::Status::Ok);
   CHECK(conditioned_controller.report().resolution.secondary.scale > 0.0);
   CHECK(eigen_assertion_failures.load() == before);
+
+  C::Config kept;
+  kept.joint_range.lower(2) = 0.4;  // q0's joint 3 (0) is below it: the level acts
+  kept.joint_range.gain = 2.0;
+  kept.arm_conditioning.gain = 0.05;
+  C kept_controller(mecanum_wmm(), kept);
+  kept_controller.reset(x_e);
+  Eigen::internal::set_is_malloc_allowed(false);
+  const vamm::Status kept_status = kept_controller.step(q, push, x_e, vamm::Twistd::Zero(), base, rate, 1e-3);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(kept_status == vamm::Status::Ok);
+  CHECK((kept_controller.command() - conditioned_controller.command()).norm() > 1e-6);
+  CHECK(eigen_assertion_failures.load() == before);
 }
 
 TEST_CASE("float instantiates and agrees with double") {

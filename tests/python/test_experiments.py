@@ -10,7 +10,7 @@ import pytest
 import distributed
 
 import vamm.experiments as experiments
-from vamm.experiments import door
+from vamm.experiments import common, door, tracking
 import vamm.sim  # noqa: F401 - the experiments need the harness
 
 PAIR = (list, tuple)
@@ -79,6 +79,32 @@ def test_tracking_schema_and_table1_targets(tmp_path):
     assert all(np.less(s1["mb_max_mm"], paper["mb_max_mm"]))
     assert max(s2["ee_max_mm"]) < 0.7
     assert max(s2["mb_max_mm"]) > 10.0  # the base yields by centimetres so that the EE keeps its path
+    # per_trial keeps each trial's peaks; with one trial they are the summary's, recomputed from the log.
+    log = np.load(tmp_path / "logs" / "tracking" / "scenario2_trial0.npz")
+    (trial,) = on_disk["scenario2"]["per_trial"]
+    ee_error = np.abs(log["ee_ref"] - log["ee"])[:, :2] * 1e3
+    np.testing.assert_allclose(trial["ee_max_mm"], ee_error.max(axis=0), rtol=1e-12)
+    assert trial["elbow_min_rad"] == pytest.approx(log["q"][:, 6].min(), rel=1e-12)
+
+
+def test_tracking_keeps_the_elbow_bent_the_way_it_starts(tmp_path):
+    """Scenario 2 pulls the arm to its elbow stretch (joint 4 at 0). With the preferred range of
+    [tracking] joint_range_* off (eq. 6's two levels) this seed's arm leaves the stretch bent the other
+    way at 11.3 s, joint 4 beyond its speed limit; with it (the default) the elbow comes back, joint 4
+    stays within its limit and the EE error is lower."""
+    off_config = common.load_config()
+    off_config["tracking"]["joint_range_gain"] = 0.0
+    runs = {}
+    for name, config in (("on", None), ("off", off_config)):
+        runs[name] = experiments.run("tracking", tmp_path / name, trials=1, seed=1, jobs=2, duration_s=12.0,
+                                     config=config, progress=False)["scenario2"]
+    assert runs["off"]["elbow_min_rad"] < tracking.FLIPPED_BELOW_RAD
+    assert runs["off"]["largest_fraction_of_limit"] > 1.0  # the servo overshoots the command's limit
+    assert runs["on"]["elbow_min_rad"] > 0.0
+    assert runs["on"]["largest_fraction_of_limit"] <= 1.0
+    assert max(runs["on"]["ee_max_mm"]) < max(runs["off"]["ee_max_mm"])
+    # The base still yields as much: the preferred range costs it no reach worth the name.
+    np.testing.assert_allclose(runs["on"]["mb_max_mm"], runs["off"]["mb_max_mm"], rtol=0.02)
 
 
 def test_estimation_schema_and_errors(tmp_path):
@@ -106,8 +132,6 @@ def test_calibrating_the_sensors_sensitivity_lowers_the_estimates_torque_error(t
     and what reaches the estimate from the sensors is smaller too. Seed 4's trial draws errors of 1-2 %
     on joints 2, 3, 4 and 6 (seed 3's: under 1 % on joints 2 and 4, little to find about y)."""
     import copy
-
-    from vamm.experiments import common
 
     calibrated = copy.deepcopy(common.load_config())
     calibrated["common"]["calibrate_torque_sensitivity"] = True

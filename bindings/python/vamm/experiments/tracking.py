@@ -13,6 +13,22 @@ PAPER = {  # Table 1, 1e-3 m: max and RMS of x_e(x), x_e(y), x_b(x), x_b(y)
                   "mb_max_mm": [83.17, 14.66], "mb_rms_mm": [39.43, 5.65]},
 }
 SCENARIOS = ["scenario1", "scenario2"]
+PER_TRIAL_METRICS = ["ee_max_mm", "mb_max_mm", "largest_fraction_of_limit", "elbow_min_rad"]
+# A trial whose joint 4 went below this came out of the stretch bent the other way (-0.98 rad when it
+# does; a trial that comes back dips no lower than about +0.002).
+FLIPPED_BELOW_RAD = -0.1
+
+
+def joint_range(tc):
+    """The third level's preferred joint ranges (vamm.JointRangeKeeping) from the tracking section, None
+    entries free; None (eq. 6's two levels) at gain 0."""
+    import vamm
+
+    if not tc["joint_range_gain"]:
+        return None
+    lower = [-np.inf if b is None else b for b in tc["joint_range_lower_rad"]]
+    upper = [np.inf if b is None else b for b in tc["joint_range_upper_rad"]]
+    return vamm.JointRangeKeeping(np.asarray(lower, float), np.asarray(upper, float), tc["joint_range_gain"])
 
 
 def trial(spec):
@@ -26,7 +42,7 @@ def trial(spec):
     sim, wmm, p0, quat0, b0 = common.start_at_paper_q0(cfg, spec["seed"])
     controller = vamm.Controller(wmm, vamm.paper_nominal_gains(), base_rows=tc["base_rows"],
                                  ee_tracking_gain=tc["ee_tracking_gain"],
-                                 base_tracking_gain=tc["base_tracking_gain"])
+                                 base_tracking_gain=tc["base_tracking_gain"], joint_range=joint_range(tc))
     controller.reset(p0, quat0)
     dt = sim.control_period
     w = np.pi / 10.0
@@ -69,6 +85,8 @@ def trial(spec):
         "joint_speed_limit_rad_s": limits.tolist(),
         "largest_fraction_of_limit": float(np.max(peak_arm / limits)),
         "command_within_limits": bool(np.all(peak_command <= limits * (1.0 + 1e-9))),
+        # Joint 4's least angle: below 0 the elbow has flipped through its stretch.
+        "elbow_min_rad": float(log["q"][:, 6].min()),
     }
     return {"scenario": scenario, "metrics": metrics, "log": log}
 
@@ -96,8 +114,11 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
             elif isinstance(values[0], list):
                 metrics[key] = np.max(np.asarray(values), axis=0).tolist() if "peak" in key or "max" in key \
                     else np.mean(np.asarray(values), axis=0).tolist()
+            elif key.endswith("_min_rad"):
+                metrics[key] = float(np.min(values))
             else:
                 metrics[key] = float(np.max(values))
+        metrics["per_trial"] = [{k: r["metrics"][k] for k in PER_TRIAL_METRICS} for r in mine]
         summary[scenario] = metrics
     summary["paper"] = PAPER
     common.write_json(out / "tracking.json", summary)
@@ -161,5 +182,14 @@ def table(summary):
     for scenario in SCENARIOS:
         peak = summary[scenario]["peak_joint_speed_rad_s"]
         lines.append(f"\n{scenario}: peak arm joint speeds (rad/s) " + ", ".join(f"{p:.3f}" for p in peak)
-                     + f"; largest fraction of the limit {summary[scenario]['largest_fraction_of_limit']:.3f}")
+                     + f"; largest fraction of the limit {summary[scenario]['largest_fraction_of_limit']:.3f}"
+                     + f"; joint 4 at least {summary[scenario]['elbow_min_rad']:.3f} rad")
+        per_trial = summary[scenario]["per_trial"]
+        if len(per_trial) > 1:
+            ee = np.array([t["ee_max_mm"] for t in per_trial])
+            lines.append(f"{scenario}, {len(per_trial)} trials: largest EE error per trial "
+                         f"x {ee[:, 0].min():.3f}-{ee[:, 0].max():.3f}, "
+                         f"y {ee[:, 1].min():.3f}-{ee[:, 1].max():.3f} mm; "
+                         f"elbow flipped (joint 4 below {FLIPPED_BELOW_RAD} rad) in "
+                         f"{sum(t['elbow_min_rad'] < FLIPPED_BELOW_RAD for t in per_trial)}")
     return "Table 1 (errors in mm, simulator ground truth)\n\n" + "\n".join(lines)
