@@ -37,8 +37,8 @@ struct JointRangeKeeping {
     if (!(gain >= Scalar(0)) || !std::isfinite(gain))
       return Validation::failure("joint_range.gain", double(gain), "must be finite and >= 0");
     if (lower.size() != upper.size())
-      return Validation::failure("joint_range.upper", double(upper.size()),
-                                 "must have as many entries as joint_range.lower");
+      return Validation::failure("joint_range.upper size", double(upper.size()),
+                                 "must equal joint_range.lower's");
     for (Eigen::Index i = 0; i < lower.size(); ++i) {
       if (std::isnan(lower(i)) || lower(i) == std::numeric_limits<Scalar>::infinity())
         return Validation::failure("joint_range.lower", double(lower(i)), "must be a number below +inf");
@@ -55,8 +55,8 @@ struct JointRangeKeeping {
   Validation validate_for(Eigen::Index arm_joints) const noexcept {
     const Validation own = validate();
     if (!own || !enabled() || lower.size() == arm_joints) return own;
-    return Validation::failure("joint_range.lower", double(lower.size()),
-                               "must have one entry per arm joint (size shown)");
+    return Validation::failure("joint_range.lower size", double(lower.size()),
+                               "must equal the arm's joint count");
   }
 
   // out += v_0 for the arm joint positions q (one entry per joint, finite).

@@ -49,6 +49,29 @@ Eigen::MatrixXd reference_pinv(const Eigen::MatrixXd& a) {
   return a.completeOrthogonalDecomposition().pseudoInverse();
 }
 
+// One cycle of a controller held at rest on both references: the EE at x_e, the base at x_b, no wrench.
+void step_held(FixedController& controller, const Vector10& q, const vamm::Pose<double>& x_e,
+               const Eigen::Vector2d& x_b, double dt) {
+  REQUIRE(controller.step(q, vamm::Wrenchd::Zero(), x_e, vamm::Twistd::Zero(), x_b, Eigen::Vector2d::Zero(),
+                          dt) == vamm::Status::Ok);
+}
+
+// One held cycle, then q integrated along its command.
+void advance_held(FixedController& controller, MecanumWmm& model, Vector10& q, const vamm::Pose<double>& x_e,
+                  const Eigen::Vector2d& x_b, double dt) {
+  step_held(controller, q, x_e, x_b, dt);
+  REQUIRE(model.update(q) == vamm::Status::Ok);
+  q += dt * model.coordinate_rates(controller.command());
+}
+
+// Held on both references the task velocities vanish and v = N v_0: it moves neither the EE nor the
+// base's x, y.
+void check_self_motion(MecanumWmm& model, const Vector10& q, const Eigen::VectorXd& v) {
+  REQUIRE(model.update(q) == vamm::Status::Ok);
+  CHECK((model.ee_jacobian() * v).norm() < 1e-9);
+  CHECK((model.base_task_jacobian(vamm::leading_base_rows<2>()) * v).norm() < 1e-9);
+}
+
 // A one-wheel cart on a rail along world x (a user-defined base model): q_b' = [0.1 u, 0, 0].
 struct RailCart {
   using Scalar = double;
@@ -274,13 +297,10 @@ TEST_CASE("arm conditioning climbs the arm's log-manipulability within the null 
   FixedController controller(model, config);
   controller.reset(x_e);
   const double dt = 1e-3;
-  REQUIRE(controller.step(q, vamm::Wrenchd::Zero(), x_e, vamm::Twistd::Zero(), x_b, Eigen::Vector2d::Zero(),
-                          dt) == vamm::Status::Ok);
-  // At rest on the references the task velocities vanish and v = N v_0: J v = 0 and J_b v = 0.
+  step_held(controller, q, x_e, x_b, dt);
   const Eigen::VectorXd v = controller.command();
   CHECK(v.norm() > 1e-3);
-  CHECK((model.ee_jacobian() * v).norm() < 1e-9);
-  CHECK((model.base_task_jacobian(vamm::leading_base_rows<2>()) * v).norm() < 1e-9);
+  check_self_motion(model, q, v);
   CHECK(controller.report().arm_log_manipulability == Approx(m_start).epsilon(1e-10));
   // The measure's rate along v (central differences of the SVD measure) is positive.
   const Eigen::VectorXd rates = model.coordinate_rates(v);
@@ -290,12 +310,7 @@ TEST_CASE("arm conditioning climbs the arm's log-manipulability within the null 
   REQUIRE(behind.update(q - h * rates) == vamm::Status::Ok);
   CHECK(svd_measure(ahead, damping) - svd_measure(behind, damping) > 0);
 
-  for (int k = 0; k < 3000; ++k) {
-    REQUIRE(controller.step(q, vamm::Wrenchd::Zero(), x_e, vamm::Twistd::Zero(), x_b,
-                            Eigen::Vector2d::Zero(), dt) == vamm::Status::Ok);
-    REQUIRE(model.update(q) == vamm::Status::Ok);
-    q += dt * model.coordinate_rates(controller.command());
-  }
+  for (int k = 0; k < 3000; ++k) advance_held(controller, model, q, x_e, x_b, dt);
   REQUIRE(model.update(q) == vamm::Status::Ok);
   INFO("log-manipulability " << m_start << " -> " << svd_measure(model, damping));
   CHECK(svd_measure(model, damping) > m_start + 0.005);  // 0.010 measured
@@ -392,4 +407,88 @@ TEST_CASE("float instantiates and agrees with double") {
                             Eigen::Vector2f::Zero(), 1e-3f) == vamm::Status::Ok);
   CHECK((controller_f.command().cast<double>() - controller.command()).norm() <
         2e-3 * controller.command().norm());
+}
+
+TEST_CASE("a bad joint range is refused at the controller's construction, naming the field") {
+  FixedController::Config config;
+  config.joint_range.gain = 2.0;
+  config.joint_range.lower(3) = 1.0;
+  config.joint_range.upper(3) = 0.9;
+  CHECK_THROWS_WITH(FixedController(mecanum_wmm(), config),
+                    "vamm: joint_range.lower = 1: must not exceed joint_range.upper");
+  // A model of dynamic size needs one entry per arm joint once the range is on.
+  using DynamicWmm = vamm::MobileManipulator<vamm::MecanumBased, vamm::ChainXd>;
+  using DynamicController = vamm::Controller<DynamicWmm, vamm::FixedGains<double>, 2>;
+  const Gen3 gen3 = vamm::gen3_chain<double>();
+  const DynamicWmm dynamic_wmm(vamm::MecanumBased(0.0759, 0.319, 0.2755),
+                               vamm::ChainXd(&gen3.joint(0), gen3.joints(), gen3.tool_offset()),
+                               vamm::mount_from_xyz_yaw(0.1, 0.0, 0.3, 0.0), 15.0);
+  DynamicController::Config dynamic;
+  dynamic.joint_range.gain = 1.0;
+  CHECK_THROWS_WITH(DynamicController(dynamic_wmm, dynamic),
+                    "vamm: joint_range.lower size = 0: must equal the arm's joint count");
+}
+
+TEST_CASE("inside its range the joint-range level leaves eq. 6's command exactly as it is") {
+  const Vector10 q = q0();
+  const vamm::Pose<double> x_e = ee_pose_at(mecanum_wmm(), q);
+  vamm::Pose<double> reference = x_e;
+  reference.position.x() += 0.003;
+  const Eigen::Vector2d base = q.head<2>() + Eigen::Vector2d(0.01, -0.02), rate(0.02, 0.0);
+  FixedController plain(mecanum_wmm(), FixedController::Config{});
+  FixedController::Config config;
+  config.joint_range.lower = q.tail<7>().array() - 0.1;
+  config.joint_range.upper = q.tail<7>().array() + 0.1;
+  config.joint_range.gain = 5.0;
+  FixedController kept(mecanum_wmm(), config);
+  plain.reset(x_e);
+  kept.reset(x_e);
+  REQUIRE(plain.step(q, vamm::Wrenchd::Zero(), reference, vamm::Twistd::Zero(), base, rate, 1e-3) ==
+          vamm::Status::Ok);
+  REQUIRE(kept.step(q, vamm::Wrenchd::Zero(), reference, vamm::Twistd::Zero(), base, rate, 1e-3) ==
+          vamm::Status::Ok);
+  CHECK(plain.command().norm() > 1e-3);
+  CHECK((kept.command() - plain.command()).norm() == 0.0);
+}
+
+TEST_CASE("a joint outside its preferred range returns to it within the null space of both tasks") {
+  // At q0 joint 3 sits at 0 with its axis in line with joint 1's (q2 = 0): turning one against the other
+  // is self-motion that neither task sees. A preferred range from 0.4 rad up pulls it there while the EE
+  // and base references hold still.
+  Vector10 q = q0();
+  constexpr int kJoint3 = 5;  // its coordinate in q = [x, y, theta, q_m]
+  constexpr double kLower = 0.4;
+  const double start = q(kJoint3);
+  REQUIRE(start < kLower);
+  MecanumWmm model = mecanum_wmm();
+  const vamm::Pose<double> x_e = ee_pose_at(model, q);
+  const Eigen::Vector2d x_b = q.head<2>();
+  FixedController::Config config;
+  config.joint_range.lower(2) = kLower;
+  config.joint_range.gain = 2.0;
+  FixedController controller(model, config);
+  controller.reset(x_e);
+  const double dt = 1e-3;
+  step_held(controller, q, x_e, x_b, dt);
+  const Eigen::VectorXd v = controller.command();
+  CHECK(v(4 + 2) > 0.0);  // v = [4 wheel speeds; arm joint speeds]: joint 3 moves up
+  check_self_motion(model, q, v);
+  CHECK(controller.report().resolution.secondary.scale == 1.0);
+
+  double previous = start;
+  for (int k = 0; k < 4000; ++k) {
+    advance_held(controller, model, q, x_e, x_b, dt);
+    // N is positive semi-definite, so joint 3's share of N v_0 never points away from the range, and
+    // v_0 vanishes at its edge: the approach is monotone and never overshoots.
+    REQUIRE(q(kJoint3) >= previous - 1e-12);
+    REQUIRE(q(kJoint3) <= kLower + 1e-9);
+    previous = q(kJoint3);
+  }
+  INFO("q3 " << start << " -> " << q(kJoint3));
+  // 4 s at the time constant 1 / gain = 0.5 s, slowed by N's share of joint 3 (1/2 for two in-line axes).
+  CHECK(q(kJoint3) > kLower - 0.25 * (kLower - start));
+  const vamm::Pose<double> x_end = ee_pose_at(model, q);
+  CHECK((x_end.position - x_e.position).norm() < 1e-6);
+  CHECK(x_end.orientation.angularDistance(x_e.orientation) < 1e-6);
+  CHECK((q.head<2>() - x_b).norm() < 1e-6);
 }

@@ -42,7 +42,7 @@ def test_bad_ranges_are_refused_naming_the_field():
     with pytest.raises(ValueError, match="joint_range.upper"):
         vamm.JointRangeKeeping(-free, np.full(7, np.nan), gain=1.0)
     # The controller wants one entry per arm joint.
-    with pytest.raises(ValueError, match="joint_range.lower = 6: must have one entry per arm joint"):
+    with pytest.raises(ValueError, match="joint_range.lower size = 6: must equal the arm's joint count"):
         vamm.Controller(gen3_wmm(), joint_range=vamm.JointRangeKeeping(-free[:6], free[:6], gain=1.0))
 
 
