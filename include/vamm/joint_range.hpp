@@ -59,7 +59,8 @@ struct JointRangeKeeping {
                                "must equal the arm's joint count");
   }
 
-  // out += v_0 for the arm joint positions q (one entry per joint, finite).
+  // out += v_0 for the arm joint positions q (one entry per joint, finite). out is taken const and cast,
+  // Eigen's idiom for writing into a block expression such as v.tail(joints) passed as a temporary.
   template <typename DerivedQ, typename DerivedOut>
   void add_velocity(const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedOut>& out) const
       noexcept {
