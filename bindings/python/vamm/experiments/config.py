@@ -33,14 +33,16 @@ CONFIG = {
         # One seeded run per scenario for the table; --trials N draws N (the sensors' noise and the robot
         # model's errors differ per trial).
         "trials": 1,
-        # Beyond the paper, on by default: a preferred range per arm joint (rad; None leaves a side free),
+        # Beyond the paper, on by default: a preferred range per arm joint (rad; None, or -inf / inf in a
+        # TOML file, leaves a side free),
         # kept by a third level below the EE and base tasks (vamm.JointRangeKeeping: joint speed gain
         # times the distance back into the range). Scenario 2's base reference pulls the arm to its elbow
         # stretch (joint 4 at 0), where J_b N loses rank, and the arm leaves the stretch either way as the
         # sensors' noise decides. Bent the other way, the elbow flips through the singularity: joint 4
-        # reaches its speed limit within 40 ms and the EE lags by up to 0.8 mm behind. Joint 4 from
+        # reaches its speed limit within 50 ms and the EE lags up to 0.8 mm behind. Joint 4 from
         # 0.3 rad up keeps the bend the arm starts with (0.925 rad at q0), and costs little reach: the
-        # shoulder-wrist distance at 0.3 rad is cos(0.15) = 98.9 % of the stretch's. The gain, 5 1/s,
+        # shoulder-wrist distance at 0.3 rad is about cos(0.15) = 98.9 % of the stretch's (exact for equal
+        # links; the Gen3's 0.41 and 0.31 m change it by under 0.1 %). The gain, 5 1/s,
         # returns the joint with a 0.2 s time constant, slow against the servos (9 Hz and up) and fast
         # against the 20 s cycle. joint_range_gain = 0 is eq. 6 as the paper has it.
         "joint_range_lower_rad": [None, None, None, 0.3, None, None, None],
