@@ -85,7 +85,7 @@ def trial(spec):
         "joint_speed_limit_rad_s": limits.tolist(),
         "largest_fraction_of_limit": float(np.max(peak_arm / limits)),
         "command_within_limits": bool(np.all(peak_command <= limits * (1.0 + 1e-9))),
-        # Joint 4's least angle: below 0 the elbow has flipped through its stretch.
+        # Joint 4's least angle: below FLIPPED_BELOW_RAD the elbow has flipped through its stretch.
         "elbow_min_rad": float(log["q"][:, 6].min()),
     }
     return {"scenario": scenario, "metrics": metrics, "log": log}
