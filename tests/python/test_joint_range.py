@@ -53,9 +53,7 @@ def test_controller_returns_a_joint_to_its_range_within_the_null_space_of_both_t
     q = np.concatenate([[0.2, -0.1, 0.3], vamm.gen3_q0()])
     assert q[5] == 0.0 and q[4] == 0.0
     pose = wmm.ee_pose(q)
-    R = pose[:3, :3]
-    w = 0.5 * np.sqrt(1.0 + np.trace(R))
-    quat = np.array([w, (R[2, 1] - R[1, 2]) / (4 * w), (R[0, 2] - R[2, 0]) / (4 * w), (R[1, 0] - R[0, 1]) / (4 * w)])
+    quat = vamm.quat_from_rotation_matrix(pose[:3, :3])
     lower = np.full(7, -INF)
     lower[2] = 0.4
     keeping = vamm.JointRangeKeeping(lower, np.full(7, INF), gain=2.0)

@@ -79,9 +79,7 @@ def test_controller_conditioning_moves_only_within_both_tasks_and_raises_the_mea
                                  mount_xyz=[0.1, 0.0, 0.3], wheel_speed_limit=15.0)
     q = np.concatenate([[0.2, -0.1, 0.3], [0.3, 0.4, -0.3, 1.2, 0.2, 0.14, 0.1]])
     pose = wmm.ee_pose(q)
-    w = 0.5 * np.sqrt(1.0 + np.trace(pose[:3, :3]))
-    R = pose[:3, :3]
-    quat = np.array([w, (R[2, 1] - R[1, 2]) / (4 * w), (R[0, 2] - R[2, 0]) / (4 * w), (R[1, 0] - R[0, 1]) / (4 * w)])
+    quat = vamm.quat_from_rotation_matrix(pose[:3, :3])
     arm = vamm.Chain.gen3()
     controller = vamm.Controller(wmm, arm_conditioning=vamm.ArmConditioning(gain=1.0))
     controller.reset(pose[:3, 3], quat)
