@@ -6,7 +6,9 @@
 //   3. prioritized resolution (eq. 5, 6) with J = [J_b G, J_m] (eq. 1) and [G_b, 0] (eq. 3)
 //   4. v = [wheel speeds; arm joint speeds], within the model's velocity limits
 // Beyond the paper, an optional third level below the two tasks moves the arm up the gradient of its
-// log-manipulability (ArmConditioning) and back into preferred joint ranges (JointRangeKeeping).
+// log-manipulability (ArmConditioning) and back into preferred joint ranges (JointRangeKeeping), and
+// the arm's joint position limits can bound the joint velocities (JointPositionLimits), enforced by
+// scaling or by saturation in the null space (LimitHandling).
 // The eq. 9 gains are named tracking gains here, distinct from the admittance stiffness of eq. 10-11.
 #include <Eigen/Core>
 #include <cmath>
@@ -15,6 +17,7 @@
 
 #include "vamm/admittance.hpp"
 #include "vamm/error.hpp"
+#include "vamm/joint_limits.hpp"
 #include "vamm/joint_range.hpp"
 #include "vamm/manipulability.hpp"
 #include "vamm/mobile_manipulator.hpp"
@@ -111,6 +114,8 @@ struct ControllerConfig {
   typename GainLaw_::Parameters admittance = default_gain_parameters(static_cast<const GainLaw_*>(nullptr));
   ArmConditioning<Scalar> arm_conditioning;
   JointRangeKeeping<Scalar, ArmJoints_> joint_range;  // shares the third level with arm_conditioning
+  JointPositionLimits<Scalar> joint_limits;           // hard bounds from the chain's stops; off by default
+  LimitHandling limit_handling = LimitHandling::Scale;  // how v is kept within its bounds
 
   Validation validate() const noexcept {
     for (int i = 0; i < 6; ++i)
@@ -130,6 +135,8 @@ struct ControllerConfig {
     if (!base) return base;
     const Validation conditioning = arm_conditioning.validate();
     if (!conditioning) return conditioning;
+    const Validation limits = joint_limits.validate();
+    if (!limits) return limits;
     return joint_range.validate();
   }
 
@@ -175,7 +182,9 @@ class Controller {
         resolution_(resolution_config(model, config)),
         base_jacobian_(BaseRows_, model.inputs()),
         arm_gradient_(model.arm_joints()),
-        secondary_velocity_(model.inputs()) {
+        secondary_velocity_(model.inputs()),
+        lower_bounds_(-model.input_velocity_limits()),
+        upper_bounds_(model.input_velocity_limits()) {
     validation_ = validate();
     require(validation_);
     command_.setZero(model.inputs());
@@ -186,6 +195,8 @@ class Controller {
   Validation validate() const noexcept {
     const Validation checks[] = {model_.validate(), config_.validate(),
                                  config_.joint_range.validate_for(model_.arm_joints()),
+                                 config_.joint_limits.validate_for(model_.arm().lower_limits(),
+                                                                   model_.arm().upper_limits()),
                                  admittance_.validate(), resolution_.validate()};
     for (const Validation& v : checks)
       if (!v) return v;
@@ -215,6 +226,7 @@ class Controller {
       return Status::NumericalFailure;
 
     Status status = model_.update(q);
+    if (ok(status) && config_.joint_limits.enabled()) status = update_velocity_bounds(q, dt);
     if (ok(status)) status = admittance_.step(ee_reference, ee_reference_twist, f_ext, dt);
     if (!ok(status)) return status;
 
@@ -293,11 +305,23 @@ class Controller {
     return Status::Ok;
   }
 
+  // The arm joints' velocity bounds of JointPositionLimits at this cycle's q, into the resolution (which
+  // intersects them with the velocity limits); the wheels keep their limits alone.
+  template <typename DerivedQ>
+  Status update_velocity_bounds(const Eigen::MatrixBase<DerivedQ>& q, Scalar dt) noexcept {
+    const Eigen::Index joints = model_.arm_joints();
+    config_.joint_limits.velocity_bounds(q.tail(joints), model_.arm().lower_limits(),
+                                         model_.arm().upper_limits(), dt, lower_bounds_.tail(joints),
+                                         upper_bounds_.tail(joints));
+    return resolution_.set_velocity_bounds(lower_bounds_, upper_bounds_);
+  }
+
   static typename Resolution::Config resolution_config(const Model& model, const Config& config) {
     typename Resolution::Config resolution(model.inputs());
     resolution.ee_damping = config.ee_damping;
     resolution.base_damping = config.base_damping;
     resolution.velocity_limits = model.input_velocity_limits();
+    resolution.limit_handling = config.limit_handling;
     return resolution;
   }
 
@@ -308,6 +332,7 @@ class Controller {
   Eigen::Matrix<Scalar, BaseRows_, kInputs> base_jacobian_;
   Eigen::Matrix<Scalar, Model::kArmJoints, 1> arm_gradient_;  // dm/dq_m
   Inputs secondary_velocity_;                                 // v_0
+  Inputs lower_bounds_, upper_bounds_;                        // of v, while JointPositionLimits is on
   Validation validation_;
   Inputs command_;
   Report report_;

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "vamm/detail/dls.hpp"
@@ -193,15 +194,24 @@ class TaskStack {
   // Returns true if it scaled.
   template <typename DerivedL>
   bool limit_velocity(const Eigen::MatrixBase<DerivedL>& limits) noexcept {
-    if (within(velocity_, limits)) return false;
+    return limit_velocity(-limits, limits);
+  }
+
+  // The same within lower_i <= v_i <= upper_i, bounds that need not be symmetric (a joint near its
+  // position limit may move away from the stop faster than towards it). They must hold v = 0:
+  // lower_i <= 0 <= upper_i, so that scaling every level to zero is always feasible.
+  template <typename DerivedLo, typename DerivedUp>
+  bool limit_velocity(const Eigen::MatrixBase<DerivedLo>& lower,
+                      const Eigen::MatrixBase<DerivedUp>& upper) noexcept {
+    if (within(velocity_, lower, upper)) return false;
     Velocity sum = Velocity::Zero(inputs());
     for (int k = 0; k < levels_; ++k) {
-      const Scalar scale = largest_feasible_scale(sum, contributions_.col(k), limits);
+      const Scalar scale = largest_feasible_scale(sum, contributions_.col(k), lower, upper);
       reports_[k].scale = scale;
       sum += scale * contributions_.col(k);
     }
     // The clamp only removes the rounding of the scales at the limits that they reach.
-    velocity_ = sum.cwiseMax(-limits).cwiseMin(limits);
+    velocity_ = sum.cwiseMax(lower).cwiseMin(upper);
     return true;
   }
 
@@ -296,23 +306,24 @@ class TaskStack {
     }
   }
 
-  template <typename DerivedV, typename DerivedL>
-  static bool within(const Eigen::MatrixBase<DerivedV>& v,
-                     const Eigen::MatrixBase<DerivedL>& limits) noexcept {
-    return (v.array().abs() <= limits.array()).all();
+  template <typename DerivedV, typename DerivedLo, typename DerivedUp>
+  static bool within(const Eigen::MatrixBase<DerivedV>& v, const Eigen::MatrixBase<DerivedLo>& lower,
+                     const Eigen::MatrixBase<DerivedUp>& upper) noexcept {
+    return (v.array() >= lower.array()).all() && (v.array() <= upper.array()).all();
   }
 
-  // Largest s in [0, 1] with |base + s step| <= limits, given |base| <= limits: each row bounds s from
-  // above by the distance to the limit on the side step moves towards. A row at its limit with step
-  // pointing back inside does not bound s (its room is up to twice the limit).
-  template <typename DerivedB, typename DerivedS, typename DerivedL>
+  // Largest s in [0, 1] with lower <= base + s step <= upper, given base within them: each row bounds s
+  // from above by the distance to the bound on the side step moves towards. A row at a bound with step
+  // pointing back inside does not bound s (its room reaches the other bound).
+  template <typename DerivedB, typename DerivedS, typename DerivedLo, typename DerivedUp>
   static Scalar largest_feasible_scale(const Eigen::MatrixBase<DerivedB>& base,
                                        const Eigen::MatrixBase<DerivedS>& step,
-                                       const Eigen::MatrixBase<DerivedL>& limits) noexcept {
+                                       const Eigen::MatrixBase<DerivedLo>& lower,
+                                       const Eigen::MatrixBase<DerivedUp>& upper) noexcept {
     Scalar scale = Scalar(1);
     for (Eigen::Index i = 0; i < base.size(); ++i) {
       if (step(i) == Scalar(0)) continue;
-      const Scalar room = std::copysign(limits(i), step(i)) - base(i);
+      const Scalar room = (step(i) > Scalar(0) ? upper(i) : lower(i)) - base(i);
       scale = std::min(scale, room / step(i));  // keeps scale if room / step is NaN, as fmin does
     }
     return std::max(scale, Scalar(0));
@@ -355,6 +366,20 @@ constexpr AdaptiveDamping<Scalar_> default_base_damping() noexcept {
   return {Scalar_(0.01), Scalar_(0.02)};
 }
 
+// How the resolution keeps v within its bounds when the unconstrained eq. 6 leaves them.
+enum class LimitHandling : std::uint8_t {
+  // Scale the levels' contributions, the lowest first (TaskStack::limit_velocity): every task keeps its
+  // direction, and a level that cannot fit slows down.
+  Scale,
+  // Beyond the paper: saturation in the null space (after Flacco, De Luca and Khatib's SNS). The input
+  // most over its bound is held at that bound, its column taken out of every level's Jacobian, and the
+  // levels re-solved with the held velocity's effect subtracted from their task velocities, until v fits;
+  // the other inputs then do the held one's share of each task. An input is held only while the levels
+  // still solve and the EE level stays as undamped as it was without it (else the EE task would give
+  // way); what still does not fit is scaled as by Scale. At most one re-solve per input.
+  SaturateInNullSpace,
+};
+
 // Configuration of the two-level resolution of eq. 6: EE task first, base task second.
 template <typename Scalar_, int Inputs_>
 struct PrioritizedResolutionConfig {
@@ -363,6 +388,7 @@ struct PrioritizedResolutionConfig {
   AdaptiveDamping<Scalar> base_damping = default_base_damping<Scalar>();
   // |v_i| limit of every input (wheel rad/s, then arm joint rad/s); +inf means unlimited.
   Eigen::Matrix<Scalar, Inputs_, 1> velocity_limits;
+  LimitHandling limit_handling = LimitHandling::Scale;
 
   explicit PrioritizedResolutionConfig(Eigen::Index inputs = Inputs_ == Eigen::Dynamic ? 0 : Inputs_)
       : velocity_limits(
@@ -376,6 +402,9 @@ struct PrioritizedResolutionConfig {
     for (Eigen::Index i = 0; i < velocity_limits.size(); ++i)
       if (!(velocity_limits(i) > Scalar(0)))
         return Validation::failure("velocity_limits", static_cast<double>(velocity_limits(i)), "must be > 0");
+    if (limit_handling != LimitHandling::Scale && limit_handling != LimitHandling::SaturateInNullSpace)
+      return Validation::failure("limit_handling", static_cast<double>(limit_handling),
+                                 "must be Scale or SaturateInNullSpace");
     return {};
   }
 };
@@ -387,7 +416,8 @@ struct PrioritizedResult {
   LevelReport<Scalar_> ee;
   LevelReport<Scalar_> base;
   LevelReport<Scalar_> secondary;  // the null-space level, when solve() is given one (else default)
-  bool velocity_limited = false;   // true if the limits scaled the command (lowest level first)
+  bool velocity_limited = false;   // true if the bounds changed the command (scaled or held inputs)
+  int held_inputs = 0;             // inputs held at a bound by LimitHandling::SaturateInNullSpace
 };
 
 // Eq. 6 with adaptive damping on both levels and velocity limits. The task dimensions (n_1 = 6 for the
@@ -398,9 +428,16 @@ class PrioritizedResolution {
   using Scalar = Scalar_;
   using Config = PrioritizedResolutionConfig<Scalar, Inputs_>;
   using Result = PrioritizedResult<Scalar, Inputs_>;
+  using Velocity = Eigen::Matrix<Scalar, Inputs_, 1>;
 
   explicit PrioritizedResolution(const Config& config)
-      : config_(config), validation_(config.validate()), stack_(config.velocity_limits.size()) {
+      : config_(config),
+        validation_(config.validate()),
+        stack_(config.velocity_limits.size()),
+        lower_(-config.velocity_limits),
+        upper_(config.velocity_limits),
+        held_velocity_(Velocity::Zero(config.velocity_limits.size())),
+        free_inputs_(Velocity::Ones(config.velocity_limits.size())) {
     result_.velocity.setZero(config.velocity_limits.size());
     require(validation_);
   }
@@ -409,6 +446,25 @@ class PrioritizedResolution {
   const Config& config() const noexcept { return config_; }
   const Result& result() const noexcept { return result_; }
   const TaskStack<Scalar, Inputs_, 3>& stack() const noexcept { return stack_; }
+  const Velocity& lower_bounds() const noexcept { return lower_; }
+  const Velocity& upper_bounds() const noexcept { return upper_; }
+
+  // Bounds lower_i <= v_i <= upper_i for the solves that follow, within the configured limits (each is
+  // intersected with [-limit_i, limit_i]), e.g. from the joints' distance to their position limits
+  // (joint_limits.hpp). They must hold v = 0: lower_i <= 0 <= upper_i (+-inf allowed). On a NaN or a
+  // bound that excludes 0, the bounds stay as they were and NonFiniteInput or InvalidConfiguration is
+  // returned.
+  template <typename DerivedLo, typename DerivedUp>
+  Status set_velocity_bounds(const Eigen::MatrixBase<DerivedLo>& lower,
+                             const Eigen::MatrixBase<DerivedUp>& upper) noexcept {
+    if (lower.size() != lower_.size() || upper.size() != upper_.size()) return Status::InvalidConfiguration;
+    if (lower.hasNaN() || upper.hasNaN()) return Status::NonFiniteInput;
+    if ((lower.array() > Scalar(0)).any() || (upper.array() < Scalar(0)).any())
+      return Status::InvalidConfiguration;
+    lower_ = lower.cwiseMax(-config_.velocity_limits);
+    upper_ = upper.cwiseMin(config_.velocity_limits);
+    return Status::Ok;
+  }
 
   // v = J^+ x'_e + N (J_b N)^+ (x'_b - J_b J^+ x'_e), then limited. J: n_1 x inputs (eq. 1),
   // base_jacobian: n_2 x inputs (eq. 3). Any error leaves v = 0.
@@ -417,7 +473,7 @@ class PrioritizedResolution {
                const Eigen::MatrixBase<DerivedXe>& ee_velocity,
                const Eigen::MatrixBase<DerivedXb>& base_velocity) noexcept {
     return solve_levels(jacobian, base_jacobian, ee_velocity, base_velocity,
-                        static_cast<const Eigen::Matrix<Scalar, Inputs_, 1>*>(nullptr));
+                        static_cast<const Velocity*>(nullptr));
   }
 
   // Beyond eq. 6, a third level: v + N_2 v_0, the secondary velocity v_0 (one entry per input) projected
@@ -445,22 +501,111 @@ class PrioritizedResolution {
         !detail::all_finite(ee_velocity) || !detail::all_finite(base_velocity) ||
         (secondary && !detail::all_finite(*secondary)))
       return Status::NonFiniteInput;
-    stack_.clear();
-    Status status = stack_.push(jacobian, ee_velocity, config_.ee_damping);
-    if (ok(status)) status = stack_.push(base_jacobian, base_velocity, config_.base_damping);
-    if (ok(status) && secondary) status = stack_.push_null_space(*secondary);
+    held_velocity_.setZero();
+    free_inputs_.setOnes();
+    Status status = push_levels(jacobian, base_jacobian, ee_velocity, base_velocity, secondary);
     if (!ok(status)) return status;
-    result_.velocity_limited = stack_.limit_velocity(config_.velocity_limits);
-    result_.velocity = stack_.velocity();
+    int held = 0;
+    if (config_.limit_handling == LimitHandling::SaturateInNullSpace)
+      held = saturate_in_null_space(jacobian, base_jacobian, ee_velocity, base_velocity, secondary);
+    const bool scaled = stack_.limit_velocity(lower_ - held_velocity_, upper_ - held_velocity_);
+    result_.velocity = held_velocity_ + stack_.velocity();
+    result_.velocity_limited = scaled || held > 0;
+    result_.held_inputs = held;
     result_.ee = stack_.report(0);
     result_.base = stack_.report(1);
     result_.secondary = secondary ? stack_.report(2) : LevelReport<Scalar>{};
     return Status::Ok;
   }
 
+  // The levels into a cleared stack, for the inputs not held: their Jacobian columns masked and the
+  // held velocities' effect J v_held taken off each task velocity (none is held on the first solve, and
+  // then the inputs go in unchanged). The null-space level's v_0 is masked too.
+  template <typename DerivedJ, typename DerivedJb, typename DerivedXe, typename DerivedXb,
+            typename Secondary>
+  Status push_levels(const Eigen::MatrixBase<DerivedJ>& jacobian,
+                     const Eigen::MatrixBase<DerivedJb>& base_jacobian,
+                     const Eigen::MatrixBase<DerivedXe>& ee_velocity,
+                     const Eigen::MatrixBase<DerivedXb>& base_velocity, const Secondary* secondary) noexcept {
+    stack_.clear();
+    Status status = Status::Ok;
+    if (free_inputs_.minCoeff() == Scalar(1)) {
+      status = stack_.push(jacobian, ee_velocity, config_.ee_damping);
+      if (ok(status)) status = stack_.push(base_jacobian, base_velocity, config_.base_damping);
+      if (ok(status) && secondary) status = stack_.push_null_space(*secondary);
+      return status;
+    }
+    // Plain copies: fixed sizes keep them on the stack.
+    const typename DerivedJ::PlainObject ee_jacobian = jacobian * free_inputs_.asDiagonal();
+    const typename DerivedXe::PlainObject ee_task = ee_velocity - jacobian * held_velocity_;
+    const typename DerivedJb::PlainObject free_base_jacobian = base_jacobian * free_inputs_.asDiagonal();
+    const typename DerivedXb::PlainObject base_task = base_velocity - base_jacobian * held_velocity_;
+    status = stack_.push(ee_jacobian, ee_task, config_.ee_damping);
+    if (ok(status)) status = stack_.push(free_base_jacobian, base_task, config_.base_damping);
+    if (ok(status) && secondary) status = stack_.push_null_space(secondary->cwiseProduct(free_inputs_));
+    return status;
+  }
+
+  // LimitHandling::SaturateInNullSpace on a stack solved with no input held: holds inputs at their bounds
+  // one at a time, the most critical first, and re-solves, until v fits or the next hold would fail a
+  // level or damp the EE level more than the unheld solve did. Leaves the stack solved for the inputs
+  // held (held_velocity_, free_inputs_) and returns their count. The held velocities are at their
+  // bounds, so the scaling that follows only ever scales the rest.
+  template <typename DerivedJ, typename DerivedJb, typename DerivedXe, typename DerivedXb,
+            typename Secondary>
+  int saturate_in_null_space(const Eigen::MatrixBase<DerivedJ>& jacobian,
+                             const Eigen::MatrixBase<DerivedJb>& base_jacobian,
+                             const Eigen::MatrixBase<DerivedXe>& ee_velocity,
+                             const Eigen::MatrixBase<DerivedXb>& base_velocity,
+                             const Secondary* secondary) noexcept {
+    const Scalar unheld_ee_damping = stack_.report(0).damping;
+    int held = 0;
+    while (held < held_velocity_.size()) {
+      const Velocity velocity = held_velocity_ + stack_.velocity();
+      const Eigen::Index input = most_critical_input(velocity);
+      if (input < 0) break;  // v fits
+      held_velocity_(input) = std::clamp(velocity(input), lower_(input), upper_(input));
+      free_inputs_(input) = Scalar(0);
+      const Status status = push_levels(jacobian, base_jacobian, ee_velocity, base_velocity, secondary);
+      if (!ok(status) || stack_.report(0).damping > unheld_ee_damping) {
+        // Holding this input would cost the EE task: undo it and leave the rest to the scaling.
+        held_velocity_(input) = Scalar(0);
+        free_inputs_(input) = Scalar(1);
+        push_levels(jacobian, base_jacobian, ee_velocity, base_velocity, secondary);  // solved before
+        break;
+      }
+      ++held;
+    }
+    return held;
+  }
+
+  // The free input whose velocity is furthest beyond its bound relative to it (v_i / bound_i, infinite
+  // for a bound of 0), or -1 if every free input is within its bounds.
+  Eigen::Index most_critical_input(const Velocity& velocity) const noexcept {
+    constexpr Scalar kInfinity = std::numeric_limits<Scalar>::infinity();
+    Eigen::Index critical = -1;
+    Scalar worst = Scalar(0);
+    for (Eigen::Index i = 0; i < velocity.size(); ++i) {
+      if (free_inputs_(i) == Scalar(0)) continue;
+      Scalar ratio = Scalar(0);
+      if (velocity(i) > upper_(i))
+        ratio = upper_(i) > Scalar(0) ? velocity(i) / upper_(i) : kInfinity;
+      else if (velocity(i) < lower_(i))
+        ratio = lower_(i) < Scalar(0) ? velocity(i) / lower_(i) : kInfinity;
+      if (ratio > worst) {
+        worst = ratio;
+        critical = i;
+      }
+    }
+    return critical;
+  }
+
   Config config_;
   Validation validation_;
   TaskStack<Scalar, Inputs_, 3> stack_;
+  Velocity lower_, upper_;  // the bounds in force: -limits and limits unless set_velocity_bounds()
+  Velocity held_velocity_;  // v_i of the inputs held at a bound, 0 elsewhere
+  Velocity free_inputs_;    // 1 for an input the levels resolve, 0 for one held
   Result result_;
 };
 

@@ -19,6 +19,7 @@
 #include "vamm/mobile_manipulator.hpp"
 #include "vamm/redundancy.hpp"
 #include "vamm/manipulability.hpp"
+#include "vamm/joint_limits.hpp"
 #include "vamm/joint_range.hpp"
 
 #include "vamm/estimation.hpp"

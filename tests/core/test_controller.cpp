@@ -385,6 +385,23 @@ TEST_CASE("step() allocates nothing for a fixed-size model") {
   CHECK(kept_status == vamm::Status::Ok);
   CHECK((kept_controller.command() - conditioned_controller.command()).norm() > 1e-6);
   CHECK(eigen_assertion_failures.load() == before);
+
+  // Joint position limits with saturation in the null space, on a reference 5 cm away: the task speed
+  // (40 x 0.05 m/s) is beyond the joints' limits, so inputs are held and the levels re-solved.
+  C::Config held;
+  held.joint_limits.deceleration = 2.0;
+  held.joint_limits.margin = 0.1;
+  held.limit_handling = vamm::LimitHandling::SaturateInNullSpace;
+  C held_controller(mecanum_wmm(), held);
+  held_controller.reset(x_e);
+  vamm::Pose<double> far = x_e;
+  far.position.x() += 0.05;
+  Eigen::internal::set_is_malloc_allowed(false);
+  const vamm::Status held_status = held_controller.step(q, push, far, vamm::Twistd::Zero(), base, rate, 1e-3);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(held_status == vamm::Status::Ok);
+  CHECK(held_controller.report().resolution.held_inputs > 0);
+  CHECK(eigen_assertion_failures.load() == before);
 }
 
 TEST_CASE("float instantiates and agrees with double") {
@@ -491,4 +508,122 @@ TEST_CASE("a joint outside its preferred range returns to it within the null spa
   CHECK((x_end.position - x_e.position).norm() < 1e-6);
   CHECK(x_end.orientation.angularDistance(x_e.orientation) < 1e-6);
   CHECK((q.head<2>() - x_b).norm() < 1e-6);
+}
+
+namespace {
+
+// The Gen3 with joint 4's lower stop moved up to `lower` [rad], so that a reach out drives it there.
+MecanumWmm wmm_with_joint4_stop(double lower) {
+  const Gen3 gen3 = vamm::gen3_chain<double>();
+  Gen3::JointList joints;
+  for (int i = 0; i < 7; ++i) joints[std::size_t(i)] = gen3.joint(i);
+  joints[3].lower = lower;
+  return MecanumWmm(vamm::MecanumBased(0.0759, 0.319, 0.2755), Gen3(joints, gen3.tool_offset()),
+                    vamm::mount_from_xyz_yaw(0.1, 0.0, 0.3, 0.0), 15.0);
+}
+
+struct ReachOut {
+  double least_joint4 = std::numeric_limits<double>::infinity();
+  double largest_ee_error = 0.0;    // |p - p_ref| [m]
+  double largest_base_error = 0.0;  // |x_b - x_b^d| [m]
+  int most_held = 0;
+};
+
+// The EE reference moves 0.2 m outwards at 0.1 m/s (along the arm's reach at q0) while the base
+// reference holds; q integrated kinematically for 3 s at dt = 1 ms.
+ReachOut reach_out(MecanumWmm model, const FixedController::Config& config) {
+  FixedController controller(model, config);
+  Vector10 q = q0();
+  const vamm::Pose<double> start = ee_pose_at(model, q);
+  controller.reset(start);
+  const Eigen::Vector3d direction =
+      Eigen::AngleAxisd(q(2), Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitX();
+  const Eigen::Vector2d x_b = q.head<2>();
+  const double dt = 1e-3;
+  ReachOut out;
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * dt;
+    vamm::Pose<double> reference = start;
+    reference.position += 0.1 * std::min(t, 2.0) * direction;
+    vamm::Twistd twist = vamm::Twistd::Zero();
+    if (t < 2.0) twist.head<3>() = 0.1 * direction;
+    REQUIRE(controller.step(q, vamm::Wrenchd::Zero(), reference, twist, x_b, Eigen::Vector2d::Zero(), dt) ==
+            vamm::Status::Ok);
+    REQUIRE(model.update(q) == vamm::Status::Ok);
+    q += dt * model.coordinate_rates(controller.command());
+    REQUIRE(model.update(q) == vamm::Status::Ok);
+    out.least_joint4 = std::min(out.least_joint4, q(6));
+    const double ee_error = (model.ee_pose().translation() - reference.position).norm();
+    out.largest_ee_error = std::max(out.largest_ee_error, ee_error);
+    out.largest_base_error = std::max(out.largest_base_error, (q.head<2>() - x_b).norm());
+    out.most_held = std::max(out.most_held, controller.report().resolution.held_inputs);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("joint position limits stop a joint at its margin: the EE task slows, or the rest carry it") {
+  const double stop = q0()(6) - 0.3;  // joint 4 starts 0.3 rad above its stop
+  const double margin = 0.02;
+  FixedController::Config off;
+  const ReachOut unbounded = reach_out(wmm_with_joint4_stop(stop), off);
+  REQUIRE(unbounded.least_joint4 < stop - 0.3);  // the reach takes joint 4 far past the stop
+  CHECK(unbounded.largest_ee_error < 2e-4);
+
+  FixedController::Config scaled = off;
+  scaled.joint_limits.deceleration = 2.0;
+  scaled.joint_limits.margin = margin;
+  const ReachOut scaling = reach_out(wmm_with_joint4_stop(stop), scaled);
+  // d / dt caps each cycle's step at the distance left: under exact integration the margin holds exactly.
+  CHECK(scaling.least_joint4 >= stop + margin - 1e-12);
+  CHECK(scaling.least_joint4 < stop + margin + 1e-3);  // and the joint gets there
+  CHECK(scaling.largest_ee_error > 0.05);             // the EE task gives way
+  CHECK(scaling.largest_base_error < 1e-3);
+  CHECK(scaling.most_held == 0);
+
+  FixedController::Config saturating = scaled;
+  saturating.limit_handling = vamm::LimitHandling::SaturateInNullSpace;
+  const ReachOut holding = reach_out(wmm_with_joint4_stop(stop), saturating);
+  CHECK(holding.least_joint4 >= stop + margin - 1e-12);
+  CHECK(holding.largest_ee_error < 2e-4);    // the EE task is kept, as without the stop
+  CHECK(holding.largest_base_error > 0.05);  // by the base, the lower priority, giving way
+  CHECK(holding.most_held >= 1);
+}
+
+TEST_CASE("far from the stops the joint position limits leave the command exactly as it is") {
+  const Vector10 q = q0();
+  const vamm::Pose<double> x_e = ee_pose_at(mecanum_wmm(), q);
+  vamm::Pose<double> reference = x_e;
+  reference.position.x() += 0.003;
+  const Eigen::Vector2d base = q.head<2>() + Eigen::Vector2d(0.01, -0.02), rate(0.02, 0.0);
+  FixedController plain(mecanum_wmm(), FixedController::Config{});
+  FixedController::Config config;
+  config.joint_limits.deceleration = 2.0;
+  config.joint_limits.margin = 0.1;
+  FixedController limited(mecanum_wmm(), config);
+  plain.reset(x_e);
+  limited.reset(x_e);
+  REQUIRE(plain.step(q, vamm::Wrenchd::Zero(), reference, vamm::Twistd::Zero(), base, rate, 1e-3) ==
+          vamm::Status::Ok);
+  REQUIRE(limited.step(q, vamm::Wrenchd::Zero(), reference, vamm::Twistd::Zero(), base, rate, 1e-3) ==
+          vamm::Status::Ok);
+  CHECK(plain.command().norm() > 1e-3);
+  CHECK((limited.command() - plain.command()).norm() == 0.0);
+}
+
+TEST_CASE("bad joint position limits are refused at the controller's construction, naming the field") {
+  FixedController::Config config;
+  config.joint_limits.deceleration = -2.0;
+  CHECK_THROWS_WITH(FixedController(mecanum_wmm(), config),
+                    "vamm: joint_limits.deceleration = -2: must be finite and >= 0");
+  config.joint_limits.deceleration = 2.0;
+  config.joint_limits.margin = 2.5;  // joint 2's stops are +-2.41 rad
+  CHECK_THROWS_WITH(FixedController(mecanum_wmm(), config),
+                    "vamm: joint_limits.margin = 2.5: leaves no room between a joint's stops (2 margin > "
+                    "upper - lower)");
+  config.joint_limits.margin = 0.1;
+  config.limit_handling = static_cast<vamm::LimitHandling>(9);
+  CHECK_THROWS_WITH(FixedController(mecanum_wmm(), config),
+                    "vamm: limit_handling = 9: must be Scale or SaturateInNullSpace");
 }

@@ -17,6 +17,7 @@
 #include <Eigen/Dense>
 #include <Eigen/SVD>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -204,4 +205,204 @@ TEST_CASE("EE damping with threshold = lambda_max keeps |v| within the DLS bound
     REQUIRE(wmm.update(q) == vamm::Status::Ok);
     CHECK(weakest_direction_gain(wmm.ee_jacobian(), law).damping == 0.0);
   }
+}
+
+// Saturation in the null space (LimitHandling::SaturateInNullSpace) and asymmetric bounds, against
+// eq. 6 solved here by SVD with the held inputs' columns taken out.
+namespace {
+
+Matrix6x11 gen3_ee_jacobian() {
+  Wmm wmm = make_wmm();
+  Eigen::Matrix<double, 10, 1> q;
+  q << 0.0, 0.0, 0.0, vamm::gen3_q0<double>();
+  REQUIRE(wmm.update(q) == vamm::Status::Ok);
+  return wmm.ee_jacobian();
+}
+
+Matrix2x11 gen3_base_jacobian() {
+  Wmm wmm = make_wmm();
+  Eigen::Matrix<double, 10, 1> q;
+  q << 0.0, 0.0, 0.0, vamm::gen3_q0<double>();
+  REQUIRE(wmm.update(q) == vamm::Status::Ok);
+  return wmm.base_task_jacobian(vamm::kBasePositionTask);
+}
+
+// Eq. 6 with the inputs of `held` fixed at held_velocity: the rest solve both tasks less J v_held.
+Vector11 eq6_with_held(const Matrix6x11& j, const Matrix2x11& jb, const Vector6& xe,
+                       const Eigen::Vector2d& xb, const Vector11& held_velocity, const Eigen::Array<bool, kInputs, 1>& held) {
+  Vector11 free = Vector11::Ones();
+  for (int i = 0; i < kInputs; ++i)
+    if (held(i)) free(i) = 0.0;
+  const Levels levels = eq6_levels(j * free.asDiagonal(), jb * free.asDiagonal(), xe - j * held_velocity,
+                                   xb - jb * held_velocity);
+  return held_velocity + levels.ee + levels.base;
+}
+
+}  // namespace
+
+TEST_CASE("saturation in the null space holds the inputs at their bounds and solves eq. 6 with the rest") {
+  const Matrix6x11 j = gen3_ee_jacobian();
+  const Matrix2x11 jb = gen3_base_jacobian();
+  Vector6 xe;
+  xe << 0.1, 0.0, 0.05, 0.0, 0.0, 0.0;
+  const Eigen::Vector2d xb(0.02, 0.0);
+  Resolution::Config config = undamped_config();
+  config.velocity_limits.setConstant(100.0);
+  config.velocity_limits(7) = 0.05;  // joint 4
+  const Vector11 unlimited = [&] {
+    const Levels levels = eq6_levels(j, jb, xe, xb);
+    return Vector11(levels.ee + levels.base);
+  }();
+  REQUIRE(unlimited(7) < -0.05);  // joint 4 wants more than its bound
+
+  Resolution scaled{config};
+  REQUIRE(scaled.solve(j, jb, xe, xb) == vamm::Status::Ok);
+  CHECK(scaled.result().ee.scale < 0.2);  // scaling slows the EE task down
+  CHECK(scaled.result().held_inputs == 0);
+
+  config.limit_handling = vamm::LimitHandling::SaturateInNullSpace;
+  Resolution saturating{config};
+  REQUIRE(saturating.solve(j, jb, xe, xb) == vamm::Status::Ok);
+  const vamm::PrioritizedResult<double, kInputs>& result = saturating.result();
+  const Vector11& v = result.velocity;
+  CHECK(result.velocity_limited);
+  CHECK(result.held_inputs == 1);
+  CHECK(result.ee.scale == 1.0);
+  CHECK(result.base.scale == 1.0);
+  CHECK(v(7) == -0.05);  // joint 4 held at its bound
+  CHECK((v.array().abs() <= config.velocity_limits.array()).all());
+  CHECK((j * v - xe).norm() < 1e-9);  // the other inputs carry the whole EE task
+  CHECK((jb * v - xb).norm() < 1e-9);  // and the base task
+  // The rest is eq. 6 without joint 4.
+  Eigen::Array<bool, kInputs, 1> held = Eigen::Array<bool, kInputs, 1>::Constant(false);
+  held(7) = true;
+  Vector11 held_velocity = Vector11::Zero();
+  held_velocity(7) = -0.05;
+  CHECK((v - eq6_with_held(j, jb, xe, xb, held_velocity, held)).norm() < 1e-9 * v.norm());
+
+  // Within the bounds nothing is held and the command is eq. 6's.
+  REQUIRE(saturating.solve(j, jb, 0.01 * xe, 0.01 * xb) == vamm::Status::Ok);
+  CHECK(saturating.result().held_inputs == 0);
+  CHECK_FALSE(saturating.result().velocity_limited);
+  CHECK((saturating.result().velocity - 0.01 * unlimited).norm() < 1e-9 * unlimited.norm());
+}
+
+TEST_CASE("saturation in the null space hands over from the unbounded solve without a jump") {
+  // Sweeping the EE task speed across the point where joint 4 reaches its bound: holding it there gives
+  // the same command as the unbounded solve (its value already is the bound), so the command is
+  // continuous, and past it the EE task stays exact. Each step is bounded by h times the larger of the
+  // two regimes' slopes (eq. 6 per unit alpha, with and without joint 4).
+  const Matrix6x11 j = gen3_ee_jacobian();
+  const Matrix2x11 jb = gen3_base_jacobian();
+  Vector6 xe;
+  xe << 0.1, 0.0, 0.05, 0.0, 0.0, 0.0;
+  const Eigen::Vector2d xb(0.0, 0.0);
+  const Levels per_unit = eq6_levels(j, jb, xe, xb);  // xb = 0: v is linear in alpha
+  Resolution::Config config = undamped_config();
+  config.velocity_limits.setConstant(100.0);
+  config.velocity_limits(7) = std::abs(per_unit.ee(7) + per_unit.base(7));  // reached at alpha = 1
+  config.limit_handling = vamm::LimitHandling::SaturateInNullSpace;
+  Resolution resolution{config};
+  const double h = 1e-5;
+  Eigen::Array<bool, kInputs, 1> joint4 = Eigen::Array<bool, kInputs, 1>::Constant(false);
+  joint4(7) = true;
+  const Vector11 held_slope = eq6_with_held(j, jb, xe, xb, Vector11::Zero(), joint4);
+  const double slope =
+      std::max((per_unit.ee + per_unit.base).cwiseAbs().maxCoeff(), held_slope.cwiseAbs().maxCoeff());
+  double largest_step = 0.0;
+  Vector11 previous = Vector11::Zero();
+  int held = 0;
+  for (int n = 0; n <= 20000; ++n) {
+    const double alpha = 0.9 + n * h;
+    REQUIRE(resolution.solve(j, jb, alpha * xe, xb) == vamm::Status::Ok);
+    const Vector11& v = resolution.result().velocity;
+    REQUIRE((v.array().abs() <= config.velocity_limits.array()).all());
+    REQUIRE((j * v - alpha * xe).norm() < 1e-9);
+    held = std::max(held, resolution.result().held_inputs);
+    if (n > 0) largest_step = std::max(largest_step, (v - previous).cwiseAbs().maxCoeff());
+    previous = v;
+  }
+  CHECK(held == 1);
+  INFO("largest step " << largest_step << ", h L " << h * slope);
+  CHECK(largest_step <= 3 * h * slope);
+}
+
+TEST_CASE("asymmetric bounds: a joint at its stop moves only away, scaled or held in the null space") {
+  const Matrix6x11 j = gen3_ee_jacobian();
+  const Matrix2x11 jb = gen3_base_jacobian();
+  Vector6 xe;
+  xe << 0.1, 0.0, 0.05, 0.0, 0.0, 0.0;
+  const Eigen::Vector2d xb(0.0, 0.0);
+  REQUIRE((eq6_levels(j, jb, xe, xb).ee)(7) < 0.0);  // joint 4 would move down
+  const Vector11 limits = Vector11::Constant(20.0);
+  Vector11 lower = -limits, upper = limits;
+  lower(7) = 0.0;  // joint 4 at its lower stop
+
+  for (const auto handling : {vamm::LimitHandling::Scale, vamm::LimitHandling::SaturateInNullSpace}) {
+    Resolution::Config config = undamped_config();
+    config.velocity_limits = limits;
+    config.limit_handling = handling;
+    Resolution resolution{config};
+    REQUIRE(resolution.set_velocity_bounds(lower, upper) == vamm::Status::Ok);
+    REQUIRE(resolution.solve(j, jb, xe, xb) == vamm::Status::Ok);
+    const Vector11& v = resolution.result().velocity;
+    CHECK(v(7) >= 0.0);
+    CHECK(((v.array() >= lower.array()) && (v.array() <= upper.array())).all());
+    if (handling == vamm::LimitHandling::Scale) {
+      CHECK(resolution.result().ee.scale == 0.0);  // no room along the EE task's direction
+    } else {
+      CHECK(v(7) == 0.0);
+      CHECK((j * v - xe).norm() < 1e-9);
+    }
+  }
+}
+
+TEST_CASE("velocity bounds are checked, kept within the limits, and left as they were on bad input") {
+  Resolution::Config config = undamped_config();
+  config.velocity_limits.setConstant(2.0);
+  Resolution resolution{config};
+  CHECK((resolution.lower_bounds().array() == -2.0).all());
+  CHECK((resolution.upper_bounds().array() == 2.0).all());
+  Vector11 lower = Vector11::Constant(-5.0), upper = Vector11::Constant(1.0);
+  upper(3) = std::numeric_limits<double>::infinity();
+  REQUIRE(resolution.set_velocity_bounds(lower, upper) == vamm::Status::Ok);
+  CHECK((resolution.lower_bounds().array() == -2.0).all());  // intersected with -limits
+  CHECK(resolution.upper_bounds()(0) == 1.0);
+  CHECK(resolution.upper_bounds()(3) == 2.0);
+
+  Vector11 nan_upper = upper;
+  nan_upper(2) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(resolution.set_velocity_bounds(lower, nan_upper) == vamm::Status::NonFiniteInput);
+  Vector11 positive_lower = lower;
+  positive_lower(5) = 0.1;  // excludes v = 0
+  CHECK(resolution.set_velocity_bounds(positive_lower, upper) == vamm::Status::InvalidConfiguration);
+  CHECK(resolution.upper_bounds()(0) == 1.0);
+  CHECK(resolution.lower_bounds()(5) == -2.0);
+
+  config.limit_handling = static_cast<vamm::LimitHandling>(7);
+  CHECK_THROWS_WITH(Resolution{config}, "vamm: limit_handling = 7: must be Scale or SaturateInNullSpace");
+}
+
+TEST_CASE("saturation in the null space refuses a hold that would damp the EE level, and scales instead") {
+  // J = [I_6, u]: holding one of inputs 0 and 1 leaves the EE level full rank (u takes its place); holding
+  // both would leave it rank 5, damped.
+  Eigen::Matrix<double, 6, 7> j = Eigen::Matrix<double, 6, 7>::Zero();
+  j.leftCols<6>().setIdentity();
+  j.col(6).setConstant(0.5 / std::sqrt(6.0));
+  const Eigen::Matrix<double, 1, 7> jb = Eigen::Matrix<double, 1, 7>::Zero();
+  Vector6 xe;
+  xe << 0.1, -0.1, 0.0, 0.0, 0.0, 0.0;  // held at 0.02, input 0 leaves input 1 at -0.18 (u's share)
+  using Resolution7 = vamm::PrioritizedResolution<double, 7>;
+  Resolution7::Config config;  // the default damping
+  config.velocity_limits.setConstant(std::numeric_limits<double>::infinity());
+  config.velocity_limits(0) = config.velocity_limits(1) = 0.02;
+  config.limit_handling = vamm::LimitHandling::SaturateInNullSpace;
+  Resolution7 resolution{config};
+  REQUIRE(resolution.solve(j, jb, xe, Eigen::Matrix<double, 1, 1>::Zero()) == vamm::Status::Ok);
+  const vamm::PrioritizedResult<double, 7>& result = resolution.result();
+  CHECK(result.held_inputs == 1);
+  CHECK(result.ee.damping == 0.0);
+  CHECK(result.ee.scale < 1.0);
+  CHECK((result.velocity.head<2>().array().abs() <= 0.02).all());
+  CHECK(std::max(std::abs(result.velocity(0)), std::abs(result.velocity(1))) == 0.02);
 }
