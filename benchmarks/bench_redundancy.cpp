@@ -38,20 +38,24 @@ KDL::Twist to_kdl_twist(const Eigen::Matrix<double, 6, 1>& twist) {
 }
 
 // The resolution the controller runs: EE task (6 rows) over the base position task (x, y).
-vamm::PrioritizedResolution<double, kInputs> make_resolution(const Wmm& wmm) {
+vamm::PrioritizedResolution<double, kInputs> make_resolution(
+    const Wmm& wmm, vamm::LimitHandling handling = vamm::LimitHandling::Scale) {
   vamm::PrioritizedResolutionConfig<double, kInputs> config;
   config.velocity_limits = wmm.input_velocity_limits();
+  config.limit_handling = handling;
   return vamm::PrioritizedResolution<double, kInputs>(config);
 }
 
-void BM_Prioritized_wmm(benchmark::State& state) {
+// The test twist times `speedup` (1: within every limit), resolved as `handling` says; the held inputs
+// of the last call are reported as a counter.
+void prioritized(benchmark::State& state, double speedup, vamm::LimitHandling handling) {
   Wmm wmm = vamm::bench::make_wmm();
   if (!vamm::ok(wmm.update(vamm::bench::wmm_test_configuration())))
     return state.SkipWithError("update failed");
-  auto resolution = make_resolution(wmm);
+  auto resolution = make_resolution(wmm, handling);
   const Eigen::Matrix<double, 6, kInputs> jacobian = wmm.ee_jacobian();
   const Eigen::Matrix<double, 2, kInputs> base_jacobian = wmm.base_task_jacobian(vamm::kBasePositionTask);
-  Eigen::Matrix<double, 6, 1> ee_twist = vamm::bench::ee_test_twist();
+  Eigen::Matrix<double, 6, 1> ee_twist = speedup * vamm::bench::ee_test_twist();
   Eigen::Vector2d base_velocity(0.1, -0.05);
   vamm::Status status = vamm::Status::Ok;
   const AllocationProbe probe;
@@ -62,7 +66,19 @@ void BM_Prioritized_wmm(benchmark::State& state) {
     benchmark::DoNotOptimize(resolution.result().velocity.data());
   }
   probe.report(state, Role::Ours);
+  state.counters["held"] = resolution.result().held_inputs;
   if (!vamm::ok(status)) state.SkipWithError(vamm::to_string(status));
+}
+
+void BM_Prioritized_wmm(benchmark::State& state) { prioritized(state, 1.0, vamm::LimitHandling::Scale); }
+
+// Eight times the test twist exceeds the joints' limits: scaled, and saturated in the null space (each
+// held input costs one more solve of both levels).
+void BM_PrioritizedScaled_wmm(benchmark::State& state) {
+  prioritized(state, 8.0, vamm::LimitHandling::Scale);
+}
+void BM_PrioritizedSaturated_wmm(benchmark::State& state) {
+  prioritized(state, 8.0, vamm::LimitHandling::SaturateInNullSpace);
 }
 
 // Ours, the same job as the peers below: kinematics and J_q at q, then J_q^+ x' (no damping needed at
@@ -219,6 +235,8 @@ const bool pinv_check = vamm::bench::add_cross_check("wmm J_q^+ x': vamm vs KDL 
 }  // namespace
 
 BENCHMARK(BM_Prioritized_wmm)->Name("BM_Prioritized/wmm");
+BENCHMARK(BM_PrioritizedScaled_wmm)->Name("BM_Prioritized/wmm_scaled");
+BENCHMARK(BM_PrioritizedSaturated_wmm)->Name("BM_Prioritized/wmm_saturated");
 BENCHMARK(BM_SingleTaskPinv_wmm)->Name("BM_SingleTaskPinv/wmm");
 BENCHMARK(BM_KdlPinvNso_wmm)->Name("BM_KdlPinvNso/wmm");
 BENCHMARK(BM_KdlWdls_wmm)->Name("BM_KdlWdls/wmm");

@@ -2,10 +2,12 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -32,6 +34,8 @@ using OptionalDamping = std::optional<AdaptiveDamping<double>>;
 using OptionalConditioning = std::optional<ArmConditioning<double>>;
 using JointRange = JointRangeKeeping<double>;
 using OptionalJointRange = std::optional<JointRange>;
+using JointLimits = JointPositionLimits<double>;
+using OptionalJointLimits = std::optional<JointLimits>;
 
 // One cycle's report with dynamic sizes, whatever the base-task rows.
 struct PyControllerReport {
@@ -48,6 +52,7 @@ struct PyControllerReport {
   LevelReport<double> secondary;
   double arm_log_manipulability = 0.0;
   bool velocity_limited = false;
+  int held_inputs = 0;
 };
 
 // The Python face of every Controller<Model, Law, Rows>: one class, whatever the base and gain law.
@@ -101,6 +106,7 @@ class ControllerAdapter final : public AnyController {
     out.secondary = r.resolution.secondary;
     out.arm_log_manipulability = r.arm_log_manipulability;
     out.velocity_limited = r.resolution.velocity_limited;
+    out.held_inputs = r.resolution.held_inputs;
     return out;
   }
   int coordinates() const override { return controller_.model().coordinates(); }
@@ -147,7 +153,9 @@ std::unique_ptr<AnyController> make_with_rows(const Model_& model,
                                               const Gain& base_gain, const OptionalDamping& ee_damping,
                                               const OptionalDamping& base_damping,
                                               const OptionalConditioning& arm_conditioning,
-                                              const OptionalJointRange& joint_range) {
+                                              const OptionalJointRange& joint_range,
+                                              const OptionalJointLimits& joint_limits,
+                                              LimitHandling limit_handling) {
   using C = Controller<Model_, Law_, Rows_>;
   typename C::Config config;
   config.admittance = admittance;
@@ -158,6 +166,8 @@ std::unique_ptr<AnyController> make_with_rows(const Model_& model,
   config.base_damping = base_damping.value_or(default_base_damping<double>());
   config.arm_conditioning = arm_conditioning.value_or(ArmConditioning<double>{});
   config.joint_range = joint_range.value_or(JointRange{});
+  config.joint_limits = joint_limits.value_or(JointLimits{});
+  config.limit_handling = limit_handling;
   return std::make_unique<ControllerAdapter<C>>(model, config);
 }
 
@@ -168,13 +178,17 @@ std::unique_ptr<AnyController> make_controller(const Model_& model,
                                                const Gain& base_gain, const OptionalDamping& ee_damping,
                                                const OptionalDamping& base_damping,
                                                const OptionalConditioning& arm_conditioning,
-                                               const OptionalJointRange& joint_range) {
+                                               const OptionalJointRange& joint_range,
+                                               const OptionalJointLimits& joint_limits,
+                                               LimitHandling limit_handling) {
   if (rows.size() == 2)
     return make_with_rows<Model_, Law_, 2>(model, admittance, rows, ee_gain, base_gain, ee_damping,
-                                           base_damping, arm_conditioning, joint_range);
+                                           base_damping, arm_conditioning, joint_range, joint_limits,
+                                           limit_handling);
   if (rows.size() == 3)
     return make_with_rows<Model_, Law_, 3>(model, admittance, rows, ee_gain, base_gain, ee_damping,
-                                           base_damping, arm_conditioning, joint_range);
+                                           base_damping, arm_conditioning, joint_range, joint_limits,
+                                           limit_handling);
   throw Error("base_rows: " + std::to_string(rows.size()) +
               " rows given, expected 2 (x, y) or 3 (x, y, theta)");
 }
@@ -188,7 +202,8 @@ void def_init(py::class_<AnyController>& cls,
       std::make_tuple(py::arg("base_rows") = std::vector<int>{0, 1}, py::arg("ee_tracking_gain") = Gain(40.0),
                       py::arg("base_tracking_gain") = Gain(20.0), py::arg("ee_damping") = py::none(),
                       py::arg("base_damping") = py::none(), py::arg("arm_conditioning") = py::none(),
-                      py::arg("joint_range") = py::none());
+                      py::arg("joint_range") = py::none(), py::arg("joint_limits") = py::none(),
+                      py::arg("limit_handling") = LimitHandling::Scale);
   std::apply(
       [&](const auto&... tail) {
         if (default_admittance)
@@ -228,7 +243,10 @@ void bind_controller(py::module_& m) {
                     "LevelReport of the third level (arm conditioning, joint ranges), while it is on")
       .def_readonly("arm_log_manipulability", &PyControllerReport::arm_log_manipulability,
                     "m = 1/2 log det(J J^T + lambda^2 I) of the arm, while the conditioning is on")
-      .def_readonly("velocity_limited", &PyControllerReport::velocity_limited);
+      .def_readonly("velocity_limited", &PyControllerReport::velocity_limited,
+                    "True if the bounds changed the command (levels scaled or inputs held)")
+      .def_readonly("held_inputs", &PyControllerReport::held_inputs,
+                    "inputs held at a bound by LimitHandling.SATURATE_IN_NULL_SPACE");
 
   py::class_<ArmConditioning<double>>(
       m, "ArmConditioning",
@@ -277,6 +295,41 @@ void bind_controller(py::module_& m) {
           },
           py::arg("q"), "v_0 on the arm joints at joint positions q.");
 
+  py::class_<JointLimits>(
+      m, "JointPositionLimits",
+      "Beyond the paper: the arm's joint stops (the chain's lower / upper limits, e.g. from the URDF) as\n"
+      "hard velocity bounds: towards a stop whose margin is d away a joint moves at most\n"
+      "min(d / dt, sqrt(2 deceleration d)), and at or past the margin only away. deceleration in rad/s^2\n"
+      "(0 is off), margin in rad.")
+      .def(py::init([](double deceleration, double margin) {
+             JointLimits limits;
+             limits.deceleration = deceleration;
+             limits.margin = margin;
+             require(limits.validate());
+             return limits;
+           }),
+           py::arg("deceleration"), py::arg("margin") = 0.0)
+      .def_readonly("deceleration", &JointLimits::deceleration, "rad/s^2")
+      .def_readonly("margin", &JointLimits::margin, "rad")
+      .def_property_readonly("enabled", &JointLimits::enabled)
+      .def("approach_speed", &JointLimits::approach_speed, py::arg("distance"), py::arg("dt"),
+           "The largest speed towards a stop whose margin is `distance` away (0 at or past it).")
+      .def(
+          "velocity_bounds",
+          [](const JointLimits& limits, const Eigen::VectorXd& q, const Eigen::VectorXd& lower_stop,
+             const Eigen::VectorXd& upper_stop, double dt) {
+            if (lower_stop.size() != q.size() || upper_stop.size() != q.size())
+              throw Error("lower_stop and upper_stop need " + std::to_string(q.size()) +
+                          " entries, one per q");
+            if (!(dt > 0.0) || !std::isfinite(dt))
+              throw Error("dt = " + std::to_string(dt) + ": must be finite and > 0");
+            Eigen::VectorXd lower(q.size()), upper(q.size());
+            limits.velocity_bounds(q, lower_stop, upper_stop, dt, lower, upper);
+            return std::make_pair(lower, upper);
+          },
+          py::arg("q"), py::arg("lower_stop"), py::arg("upper_stop"), py::arg("dt"),
+          "(lower, upper) velocity bounds of joints at q between their stops (+-inf: continuous).");
+
   py::class_<AnyController> cls(
       m, "Controller",
       "One control cycle: f_ext -> gain law -> admittance (eq. 10, 11) -> PD task velocities (eq. 9) ->\n"
@@ -285,7 +338,9 @@ void bind_controller(py::module_& m) {
       "default Table 2), VariableParameters (eq. 13-17) or EnergyTankParameters. base_rows selects x_b\n"
       "from q_b = [x, y, theta]: [0, 1] (Sec. 4.2) or [0, 1, 2] (base pose held). arm_conditioning\n"
       "(vamm.ArmConditioning) and joint_range (vamm.JointRangeKeeping), both off by default, add a third\n"
-      "level below both tasks.");
+      "level below both tasks. joint_limits (vamm.JointPositionLimits, off by default) bounds the arm's\n"
+      "joint speeds near their stops; limit_handling (vamm.LimitHandling) says how v is kept within its\n"
+      "bounds.");
   def_inits<MecanumBased>(cls);
   def_inits<DifferentialDriveBased>(cls);
   def_inits<OmniBased>(cls);

@@ -26,7 +26,18 @@ struct PrioritizedVelocity {
   LevelReport<double> base;
   LevelReport<double> secondary;
   bool velocity_limited = false;
+  int held_inputs = 0;
 };
+
+// Python's bounds are checked here, so that a bad one raises naming it; the C++ hot path returns a status.
+void require_bounds(const Eigen::Ref<const Eigen::VectorXd>& lower,
+                    const Eigen::Ref<const Eigen::VectorXd>& upper, const std::string& lower_name, const std::string& upper_name) {
+  for (Eigen::Index i = 0; i < lower.size(); ++i) {
+    const std::string at = "[" + std::to_string(i) + "] = ";
+    if (!(lower(i) <= 0.0)) throw Error(lower_name + at + std::to_string(lower(i)) + ": must be <= 0");
+    if (!(upper(i) >= 0.0)) throw Error(upper_name + at + std::to_string(upper(i)) + ": must be >= 0");
+  }
+}
 
 void require_valid(const Damping& damping, const char* threshold_field, const char* max_field) {
   require(damping.validate(threshold_field, max_field));
@@ -51,7 +62,10 @@ PrioritizedVelocity prioritized_velocity(const Eigen::Ref<const Eigen::MatrixXd>
                                          const Eigen::Ref<const Eigen::VectorXd>& base_velocity,
                                          const std::optional<Eigen::VectorXd>& velocity_limits,
                                          const Damping& ee_damping, const Damping& base_damping,
-                                         const std::optional<Eigen::VectorXd>& secondary_velocity) {
+                                         const std::optional<Eigen::VectorXd>& secondary_velocity,
+                                         const std::optional<Eigen::VectorXd>& lower_bounds,
+                                         const std::optional<Eigen::VectorXd>& upper_bounds,
+                                         LimitHandling limit_handling) {
   const Eigen::Index inputs = jacobian.cols();
   require_columns(base_jacobian, inputs, "J_b");
   require_rows(ee_velocity, jacobian.rows(), "xdot_e");
@@ -64,7 +78,16 @@ PrioritizedVelocity prioritized_velocity(const Eigen::Ref<const Eigen::MatrixXd>
     require_rows(*velocity_limits, inputs, "velocity_limits");
     config.velocity_limits = *velocity_limits;
   }
+  config.limit_handling = limit_handling;
   Resolution resolution(config);
+  if (lower_bounds || upper_bounds) {
+    const Eigen::VectorXd lower = lower_bounds.value_or(-config.velocity_limits);
+    const Eigen::VectorXd upper = upper_bounds.value_or(config.velocity_limits);
+    require_rows(lower, inputs, "lower_bounds");
+    require_rows(upper, inputs, "upper_bounds");
+    require_bounds(lower, upper, "lower_bounds", "upper_bounds");
+    resolution.set_velocity_bounds(lower, upper);
+  }
   PrioritizedVelocity out;
   if (secondary_velocity) {
     require_rows(*secondary_velocity, inputs, "secondary_velocity");
@@ -78,6 +101,7 @@ PrioritizedVelocity prioritized_velocity(const Eigen::Ref<const Eigen::MatrixXd>
   out.base = result.base;
   out.secondary = result.secondary;
   out.velocity_limited = result.velocity_limited;
+  out.held_inputs = result.held_inputs;
   return out;
 }
 
@@ -125,18 +149,25 @@ void bind_redundancy(py::module_& m) {
       .def_readonly("base", &PrioritizedVelocity::base, "LevelReport of the base level")
       .def_readonly("secondary", &PrioritizedVelocity::secondary,
                     "LevelReport of the null-space level (its scale), when one is given")
-      .def_readonly("velocity_limited", &PrioritizedVelocity::velocity_limited);
+      .def_readonly("velocity_limited", &PrioritizedVelocity::velocity_limited,
+                    "True if the bounds changed the command (levels scaled or inputs held)")
+      .def_readonly("held_inputs", &PrioritizedVelocity::held_inputs,
+                    "inputs held at a bound by LimitHandling.SATURATE_IN_NULL_SPACE");
 
   m.def(
       "prioritized_velocity", &prioritized_velocity, py::arg("J"), py::arg("J_b"), py::arg("xdot_e"),
       py::arg("xdot_b"), py::arg("velocity_limits") = std::nullopt,
       py::arg("ee_damping") = default_ee_damping<double>(),
       py::arg("base_damping") = default_base_damping<double>(), py::arg("secondary_velocity") = std::nullopt,
+      py::arg("lower_bounds") = std::nullopt, py::arg("upper_bounds") = std::nullopt,
+      py::arg("limit_handling") = LimitHandling::Scale,
       "Eq. 6 with the adaptive damping of eq. 5 on both levels:\n"
       "  v = J^+ xdot_e + N (J_b N)^+ (xdot_b - J_b J^+ xdot_e),  N = I - J^+ J,\n"
       "plus, given secondary_velocity v_0, a third level N_2 v_0 in the null space of both tasks,\n"
-      "then scaled into |v_i| <= velocity_limits_i (the base task yields first, then the EE task is scaled\n"
-      "along its direction). J: n_1 x n (eq. 1), J_b: n_2 x n (eq. 3). Any sizes.");
+      "then kept within |v_i| <= velocity_limits_i and lower_bounds_i <= v_i <= upper_bounds_i (bounds that\n"
+      "hold v = 0, e.g. from joint position limits; default -+velocity_limits) as limit_handling says:\n"
+      "SCALE (the base task yields first, then the EE task is scaled along its direction) or\n"
+      "SATURATE_IN_NULL_SPACE. J: n_1 x n (eq. 1), J_b: n_2 x n (eq. 3). Any sizes.");
 
   py::class_<Stack>(m, "TaskStack",
                     "An N-level priority stack (up to 8 levels): clear(), push() levels from the highest\n"
@@ -179,6 +210,18 @@ void bind_redundancy(py::module_& m) {
             return s.limit_velocity(limits);
           },
           py::arg("limits"), "Scales the levels (lowest first) into |v_i| <= limits_i; True if it scaled.")
+      .def(
+          "limit_velocity",
+          [](Stack& s, const Eigen::Ref<const Eigen::VectorXd>& lower,
+             const Eigen::Ref<const Eigen::VectorXd>& upper) {
+            require_rows(lower, s.inputs(), "lower");
+            require_rows(upper, s.inputs(), "upper");
+            require_bounds(lower, upper, "lower", "upper");
+            return s.limit_velocity(lower, upper);
+          },
+          py::arg("lower"), py::arg("upper"),
+          "Scales the levels (lowest first) into lower_i <= v_i <= upper_i (lower <= 0 <= upper); True if\n"
+          "it scaled.")
       .def(
           "report",
           [](const Stack& s, int level) {
