@@ -107,6 +107,18 @@ def test_tracking_keeps_the_elbow_bent_the_way_it_starts(tmp_path):
     np.testing.assert_allclose(runs["on"]["mb_max_mm"], runs["off"]["mb_max_mm"], rtol=0.02)
 
 
+def test_tracking_limit_handling_is_named_in_the_config():
+    import vamm
+
+    tc = dict(common.load_config()["tracking"])
+    assert tracking.limit_handling(tc) == vamm.LimitHandling.SCALE  # the paper's eq. 6 under its limits
+    tc["limit_handling"] = "saturate_in_null_space"
+    assert tracking.limit_handling(tc) == vamm.LimitHandling.SATURATE_IN_NULL_SPACE
+    tc["limit_handling"] = "clip"
+    with pytest.raises(ValueError, match=r"\[tracking\] limit_handling = 'clip': must be one of"):
+        tracking.limit_handling(tc)
+
+
 def test_estimation_schema_and_errors(tmp_path):
     summary = experiments.run("estimation", tmp_path, trials=2, seed=3, jobs=2, duration_s=12.0, progress=False)
     on_disk = json.loads((tmp_path / "estimation.json").read_text())

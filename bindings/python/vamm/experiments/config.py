@@ -48,6 +48,11 @@ CONFIG = {
         "joint_range_lower_rad": [None, None, None, 0.3, None, None, None],
         "joint_range_upper_rad": [None, None, None, None, None, None, None],
         "joint_range_gain": 5.0,
+        # How the resolution keeps the command within the joints' speed limits: "scale" (the paper's
+        # eq. 6 under velocity limits, the levels scaled, the lowest first) or "saturate_in_null_space"
+        # (beyond the paper, vamm.LimitHandling: a joint at its limit is held there and both tasks
+        # re-solved without it).
+        "limit_handling": "scale",
     },
     "hand_guiding": {
         # The hand of the core-math issue: spring-damper from the tool to an anchor moved by a minimum-jerk

@@ -31,6 +31,17 @@ def joint_range(tc):
     return vamm.JointRangeKeeping(np.asarray(lower, float), np.asarray(upper, float), tc["joint_range_gain"])
 
 
+def limit_handling(tc):
+    """vamm.LimitHandling named by the tracking section's limit_handling."""
+    import vamm
+
+    names = {"scale": vamm.LimitHandling.SCALE,
+             "saturate_in_null_space": vamm.LimitHandling.SATURATE_IN_NULL_SPACE}
+    if tc["limit_handling"] not in names:
+        raise ValueError(f"[tracking] limit_handling = {tc['limit_handling']!r}: must be one of {sorted(names)}")
+    return names[tc["limit_handling"]]
+
+
 def trial(spec):
     import vamm
     import vamm.sim
@@ -42,7 +53,8 @@ def trial(spec):
     sim, wmm, p0, quat0, b0 = common.start_at_paper_q0(cfg, spec["seed"])
     controller = vamm.Controller(wmm, vamm.paper_nominal_gains(), base_rows=tc["base_rows"],
                                  ee_tracking_gain=tc["ee_tracking_gain"],
-                                 base_tracking_gain=tc["base_tracking_gain"], joint_range=joint_range(tc))
+                                 base_tracking_gain=tc["base_tracking_gain"], joint_range=joint_range(tc),
+                                 limit_handling=limit_handling(tc))
     controller.reset(p0, quat0)
     dt = sim.control_period
     w = np.pi / 10.0
