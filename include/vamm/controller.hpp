@@ -4,7 +4,8 @@
 //   1. wrench f_ext -> gain law -> admittance (eq. 10, 11, 13-17): compliant EE pose and twist
 //   2. PD task velocities (eq. 9): x'_e on the compliant pose, x'_b on the base reference (gain K_b)
 //   3. prioritized resolution (eq. 5, 6) with J = [J_b G, J_m] (eq. 1) and [G_b, 0] (eq. 3)
-//   4. v = [wheel speeds; arm joint speeds], within the model's velocity limits
+//   4. v = [wheel speeds; arm joint speeds], within the model's velocity limits (and, while
+//      JointPositionLimits is on, the bounds that keep the joints off their stops)
 // Beyond the paper, an optional third level below the two tasks moves the arm up the gradient of its
 // log-manipulability (ArmConditioning) and back into preferred joint ranges (JointRangeKeeping), and
 // the arm's joint position limits can bound the joint velocities (JointPositionLimits), enforced by

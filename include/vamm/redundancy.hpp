@@ -1,6 +1,7 @@
 #pragma once
 // Task-priority redundancy resolution of Sec. 2.2 (eq. 2-6) with the adaptive damping of eq. 5 on every
-// level, velocity limits enforced by scaling, and an N-level stack of which eq. 6 is the two-level case.
+// level, velocity limits and bounds enforced by scaling or by saturation in the null space
+// (LimitHandling), and an N-level stack of which eq. 6 is the two-level case.
 //
 // Level k (k = 1 the highest priority) with Jacobian J_k and task velocity x'_k is resolved as
 //   A_k = J_k N_{k-1},  mu_k = A_k^+ (x'_k - J_k v_{k-1}),  v_k = v_{k-1} + N_{k-1} mu_k,
@@ -503,7 +504,7 @@ class PrioritizedResolution {
       return Status::NonFiniteInput;
     held_velocity_.setZero();
     free_inputs_.setOnes();
-    Status status = push_levels(jacobian, base_jacobian, ee_velocity, base_velocity, secondary);
+    Status status = push_levels(jacobian, base_jacobian, ee_velocity, base_velocity, secondary, false);
     if (!ok(status)) return status;
     int held = 0;
     if (config_.limit_handling == LimitHandling::SaturateInNullSpace)
@@ -518,18 +519,19 @@ class PrioritizedResolution {
     return Status::Ok;
   }
 
-  // The levels into a cleared stack, for the inputs not held: their Jacobian columns masked and the
-  // held velocities' effect J v_held taken off each task velocity (none is held on the first solve, and
-  // then the inputs go in unchanged). The null-space level's v_0 is masked too.
+  // The levels into a cleared stack. With inputs held, for the others only: the held inputs' Jacobian
+  // columns masked, their velocities' effect J v_held taken off each task velocity and v_0 masked too.
+  // With none held, the inputs go in unchanged.
   template <typename DerivedJ, typename DerivedJb, typename DerivedXe, typename DerivedXb,
             typename Secondary>
   Status push_levels(const Eigen::MatrixBase<DerivedJ>& jacobian,
                      const Eigen::MatrixBase<DerivedJb>& base_jacobian,
                      const Eigen::MatrixBase<DerivedXe>& ee_velocity,
-                     const Eigen::MatrixBase<DerivedXb>& base_velocity, const Secondary* secondary) noexcept {
+                     const Eigen::MatrixBase<DerivedXb>& base_velocity, const Secondary* secondary,
+                     bool any_held) noexcept {
     stack_.clear();
     Status status = Status::Ok;
-    if (free_inputs_.minCoeff() == Scalar(1)) {
+    if (!any_held) {
       status = stack_.push(jacobian, ee_velocity, config_.ee_damping);
       if (ok(status)) status = stack_.push(base_jacobian, base_velocity, config_.base_damping);
       if (ok(status) && secondary) status = stack_.push_null_space(*secondary);
@@ -566,12 +568,13 @@ class PrioritizedResolution {
       if (input < 0) break;  // v fits
       held_velocity_(input) = std::clamp(velocity(input), lower_(input), upper_(input));
       free_inputs_(input) = Scalar(0);
-      const Status status = push_levels(jacobian, base_jacobian, ee_velocity, base_velocity, secondary);
+      const Status status = push_levels(jacobian, base_jacobian, ee_velocity, base_velocity, secondary, true);
       if (!ok(status) || stack_.report(0).damping > unheld_ee_damping) {
         // Holding this input would cost the EE task: undo it and leave the rest to the scaling.
         held_velocity_(input) = Scalar(0);
         free_inputs_(input) = Scalar(1);
-        push_levels(jacobian, base_jacobian, ee_velocity, base_velocity, secondary);  // solved before
+        // This set of holds solved before.
+        push_levels(jacobian, base_jacobian, ee_velocity, base_velocity, secondary, held > 0);
         break;
       }
       ++held;
