@@ -12,6 +12,7 @@ std::atomic<int> eigen_assertion_failures{0};
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "vamm/base.hpp"
 #include "vamm/controller.hpp"
@@ -70,6 +71,24 @@ void check_self_motion(MecanumWmm& model, const Vector10& q, const Eigen::Vector
   REQUIRE(model.update(q) == vamm::Status::Ok);
   CHECK((model.ee_jacobian() * v).norm() < 1e-9);
   CHECK((model.base_task_jacobian(vamm::leading_base_rows<2>()) * v).norm() < 1e-9);
+}
+
+// The commands of one cycle of the default controller and of one configured otherwise, on the same
+// inputs: at q0, the EE reference 3 mm along x and the base reference offset and moving.
+std::pair<Eigen::VectorXd, Eigen::VectorXd> default_and_configured(const FixedController::Config& config) {
+  const Vector10 q = q0();
+  const vamm::Pose<double> x_e = ee_pose_at(mecanum_wmm(), q);
+  vamm::Pose<double> reference = x_e;
+  reference.position.x() += 0.003;
+  const Eigen::Vector2d base = q.head<2>() + Eigen::Vector2d(0.01, -0.02), rate(0.02, 0.0);
+  FixedController plain(mecanum_wmm(), FixedController::Config{});
+  FixedController configured(mecanum_wmm(), config);
+  for (FixedController* controller : {&plain, &configured}) {
+    controller->reset(x_e);
+    REQUIRE(controller->step(q, vamm::Wrenchd::Zero(), reference, vamm::Twistd::Zero(), base, rate, 1e-3) ==
+            vamm::Status::Ok);
+  }
+  return {plain.command(), configured.command()};
 }
 
 // A one-wheel cart on a rail along world x (a user-defined base model): q_b' = [0.1 u, 0, 0].
@@ -447,25 +466,13 @@ TEST_CASE("a bad joint range is refused at the controller's construction, naming
 }
 
 TEST_CASE("inside its range the joint-range level leaves eq. 6's command exactly as it is") {
-  const Vector10 q = q0();
-  const vamm::Pose<double> x_e = ee_pose_at(mecanum_wmm(), q);
-  vamm::Pose<double> reference = x_e;
-  reference.position.x() += 0.003;
-  const Eigen::Vector2d base = q.head<2>() + Eigen::Vector2d(0.01, -0.02), rate(0.02, 0.0);
-  FixedController plain(mecanum_wmm(), FixedController::Config{});
   FixedController::Config config;
-  config.joint_range.lower = q.tail<7>().array() - 0.1;
-  config.joint_range.upper = q.tail<7>().array() + 0.1;
+  config.joint_range.lower = q0().tail<7>().array() - 0.1;
+  config.joint_range.upper = q0().tail<7>().array() + 0.1;
   config.joint_range.gain = 5.0;
-  FixedController kept(mecanum_wmm(), config);
-  plain.reset(x_e);
-  kept.reset(x_e);
-  REQUIRE(plain.step(q, vamm::Wrenchd::Zero(), reference, vamm::Twistd::Zero(), base, rate, 1e-3) ==
-          vamm::Status::Ok);
-  REQUIRE(kept.step(q, vamm::Wrenchd::Zero(), reference, vamm::Twistd::Zero(), base, rate, 1e-3) ==
-          vamm::Status::Ok);
-  CHECK(plain.command().norm() > 1e-3);
-  CHECK((kept.command() - plain.command()).norm() == 0.0);
+  const auto [plain, kept] = default_and_configured(config);
+  CHECK(plain.norm() > 1e-3);
+  CHECK((kept - plain).norm() == 0.0);
 }
 
 TEST_CASE("a joint outside its preferred range returns to it within the null space of both tasks") {
@@ -592,24 +599,12 @@ TEST_CASE("joint position limits stop a joint at its margin: the EE task slows, 
 }
 
 TEST_CASE("far from the stops the joint position limits leave the command exactly as it is") {
-  const Vector10 q = q0();
-  const vamm::Pose<double> x_e = ee_pose_at(mecanum_wmm(), q);
-  vamm::Pose<double> reference = x_e;
-  reference.position.x() += 0.003;
-  const Eigen::Vector2d base = q.head<2>() + Eigen::Vector2d(0.01, -0.02), rate(0.02, 0.0);
-  FixedController plain(mecanum_wmm(), FixedController::Config{});
   FixedController::Config config;
   config.joint_limits.deceleration = 2.0;
   config.joint_limits.margin = 0.1;
-  FixedController limited(mecanum_wmm(), config);
-  plain.reset(x_e);
-  limited.reset(x_e);
-  REQUIRE(plain.step(q, vamm::Wrenchd::Zero(), reference, vamm::Twistd::Zero(), base, rate, 1e-3) ==
-          vamm::Status::Ok);
-  REQUIRE(limited.step(q, vamm::Wrenchd::Zero(), reference, vamm::Twistd::Zero(), base, rate, 1e-3) ==
-          vamm::Status::Ok);
-  CHECK(plain.command().norm() > 1e-3);
-  CHECK((limited.command() - plain.command()).norm() == 0.0);
+  const auto [plain, limited] = default_and_configured(config);
+  CHECK(plain.norm() > 1e-3);
+  CHECK((limited - plain).norm() == 0.0);
 }
 
 TEST_CASE("bad joint position limits are refused at the controller's construction, naming the field") {

@@ -211,25 +211,28 @@ TEST_CASE("EE damping with threshold = lambda_max keeps |v| within the DLS bound
 // eq. 6 solved here by SVD with the held inputs' columns taken out.
 namespace {
 
-Matrix6x11 gen3_ee_jacobian() {
-  Wmm wmm = make_wmm();
-  Eigen::Matrix<double, 10, 1> q;
-  q << 0.0, 0.0, 0.0, vamm::gen3_q0<double>();
-  REQUIRE(wmm.update(q) == vamm::Status::Ok);
-  return wmm.ee_jacobian();
-}
+// The Gen3 WMM at q = [0, 0, 0, q0] (J, J_b) and an EE task reaching forward and up, whose eq. 6
+// command moves joint 4 down.
+struct Gen3Reach {
+  Matrix6x11 j;
+  Matrix2x11 jb;
+  Vector6 xe;
+};
 
-Matrix2x11 gen3_base_jacobian() {
+Gen3Reach gen3_reach() {
   Wmm wmm = make_wmm();
   Eigen::Matrix<double, 10, 1> q;
   q << 0.0, 0.0, 0.0, vamm::gen3_q0<double>();
   REQUIRE(wmm.update(q) == vamm::Status::Ok);
-  return wmm.base_task_jacobian(vamm::kBasePositionTask);
+  Gen3Reach reach{wmm.ee_jacobian(), wmm.base_task_jacobian(vamm::kBasePositionTask), Vector6::Zero()};
+  reach.xe << 0.1, 0.0, 0.05, 0.0, 0.0, 0.0;
+  return reach;
 }
 
 // Eq. 6 with the inputs of `held` fixed at held_velocity: the rest solve both tasks less J v_held.
 Vector11 eq6_with_held(const Matrix6x11& j, const Matrix2x11& jb, const Vector6& xe,
-                       const Eigen::Vector2d& xb, const Vector11& held_velocity, const Eigen::Array<bool, kInputs, 1>& held) {
+                       const Eigen::Vector2d& xb, const Vector11& held_velocity,
+                       const Eigen::Array<bool, kInputs, 1>& held) {
   Vector11 free = Vector11::Ones();
   for (int i = 0; i < kInputs; ++i)
     if (held(i)) free(i) = 0.0;
@@ -241,18 +244,13 @@ Vector11 eq6_with_held(const Matrix6x11& j, const Matrix2x11& jb, const Vector6&
 }  // namespace
 
 TEST_CASE("saturation in the null space holds the inputs at their bounds and solves eq. 6 with the rest") {
-  const Matrix6x11 j = gen3_ee_jacobian();
-  const Matrix2x11 jb = gen3_base_jacobian();
-  Vector6 xe;
-  xe << 0.1, 0.0, 0.05, 0.0, 0.0, 0.0;
+  const auto [j, jb, xe] = gen3_reach();
   const Eigen::Vector2d xb(0.02, 0.0);
   Resolution::Config config = undamped_config();
   config.velocity_limits.setConstant(100.0);
   config.velocity_limits(7) = 0.05;  // joint 4
-  const Vector11 unlimited = [&] {
-    const Levels levels = eq6_levels(j, jb, xe, xb);
-    return Vector11(levels.ee + levels.base);
-  }();
+  const Levels levels = eq6_levels(j, jb, xe, xb);
+  const Vector11 unlimited = levels.ee + levels.base;
   REQUIRE(unlimited(7) < -0.05);  // joint 4 wants more than its bound
 
   Resolution scaled{config};
@@ -292,10 +290,7 @@ TEST_CASE("saturation in the null space hands over from the unbounded solve with
   // the same command as the unbounded solve (its value already is the bound), so the command is
   // continuous, and past it the EE task stays exact. Each step is bounded by h times the larger of the
   // two regimes' slopes (eq. 6 per unit alpha, with and without joint 4).
-  const Matrix6x11 j = gen3_ee_jacobian();
-  const Matrix2x11 jb = gen3_base_jacobian();
-  Vector6 xe;
-  xe << 0.1, 0.0, 0.05, 0.0, 0.0, 0.0;
+  const auto [j, jb, xe] = gen3_reach();
   const Eigen::Vector2d xb(0.0, 0.0);
   const Levels per_unit = eq6_levels(j, jb, xe, xb);  // xb = 0: v is linear in alpha
   Resolution::Config config = undamped_config();
@@ -328,10 +323,7 @@ TEST_CASE("saturation in the null space hands over from the unbounded solve with
 }
 
 TEST_CASE("asymmetric bounds: a joint at its stop moves only away, scaled or held in the null space") {
-  const Matrix6x11 j = gen3_ee_jacobian();
-  const Matrix2x11 jb = gen3_base_jacobian();
-  Vector6 xe;
-  xe << 0.1, 0.0, 0.05, 0.0, 0.0, 0.0;
+  const auto [j, jb, xe] = gen3_reach();
   const Eigen::Vector2d xb(0.0, 0.0);
   REQUIRE((eq6_levels(j, jb, xe, xb).ee)(7) < 0.0);  // joint 4 would move down
   const Vector11 limits = Vector11::Constant(20.0);
