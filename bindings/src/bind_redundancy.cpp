@@ -31,7 +31,8 @@ struct PrioritizedVelocity {
 
 // Python's bounds are checked here, so that a bad one raises naming it; the C++ hot path returns a status.
 void require_bounds(const Eigen::Ref<const Eigen::VectorXd>& lower,
-                    const Eigen::Ref<const Eigen::VectorXd>& upper, const std::string& lower_name, const std::string& upper_name) {
+                    const Eigen::Ref<const Eigen::VectorXd>& upper, const std::string& lower_name,
+                    const std::string& upper_name) {
   for (Eigen::Index i = 0; i < lower.size(); ++i) {
     const std::string at = "[" + std::to_string(i) + "] = ";
     if (!(lower(i) <= 0.0)) throw Error(lower_name + at + std::to_string(lower(i)) + ": must be <= 0");
