@@ -68,7 +68,8 @@ void bind_config(py::module_& sim) {
           "paper", &C::paper,
           "The door experiment's defaults: plan 3 cm / -2 cm off, 40 deg swing, the base stopping\n"
           "0.175 m toward the hinge, both tares, scenario 1's box at (0.7, -0.35) mapped exactly, the\n"
-          "handle seen exactly. Run it in door_trial_scene((0.7, -0.35), 0.3): the plain 'door' scene\n"
+          "handle seen exactly, the Gen3's stops kept (2 rad/s^2, 0.1 rad margin). Run it in\n"
+          "door_trial_scene((0.7, -0.35), 0.3): the plain 'door' scene\n"
           "has its box elsewhere (x 0.95), in the base's path.")
       .def_readwrite("planned_door", &C::planned_door, "vamm.DoorParameters of the estimated door")
       .def_readwrite("perception_offset", &C::perception_offset,
@@ -81,6 +82,11 @@ void bind_config(py::module_& sim) {
       .def_readwrite("ee_tracking_gain", &C::ee_tracking_gain)
       .def_readwrite("base_tracking_gain", &C::base_tracking_gain)
       .def_readwrite("arm_conditioning", &C::arm_conditioning, "vamm.ArmConditioning (off by default)")
+      .def_readwrite("joint_limits", &C::joint_limits,
+                     "vamm.JointPositionLimits: the Gen3's stops as velocity bounds\n"
+                     "(off by default, on in paper())")
+      .def_readwrite("limit_handling", &C::limit_handling,
+                     "vamm.LimitHandling of the velocity bounds (SCALE by default)")
       .def_readwrite("wheel_rim_speed_limit", &C::wheel_rim_speed_limit, "m/s")
       .def_readwrite("base_hinge_offset", &C::base_hinge_offset,
                      "the base's stop shifted this far toward the hinge side (m)")

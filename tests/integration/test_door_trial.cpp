@@ -125,6 +125,16 @@ TEST_CASE("a door trial refuses a bad configuration, naming the field") {
   config = DoorTrialConfig::paper();
   config.success_door_angle = 0.0;
   refused(config, "success_door_angle");
+  config = DoorTrialConfig::paper();
+  config.joint_limits.deceleration = -1.0;
+  refused(config, "joint_limits.deceleration = -1");
+  config = DoorTrialConfig::paper();
+  config.limit_handling = static_cast<vamm::LimitHandling>(7);
+  refused(config, "limit_handling = 7");
+  // Joint 6's stops are 4.46 rad apart: two 3 rad margins leave no room, which the controller refuses.
+  config = DoorTrialConfig::paper();
+  config.joint_limits = {2.0, 3.0};
+  refused(config, "joint_limits.margin = 3");
   // A box mapped on the robot's start: no base path, named as the map's fault.
   config = DoorTrialConfig::paper();
   config.mapped_obstacles[0].center = Eigen::Vector2d::Zero();
@@ -200,4 +210,40 @@ TEST_CASE("tared at the start, the estimate reads the free tool's zero wrench th
   // Measured: 0.19 N m RMS untared, 0.06 tared (Table 3's tared estimate: up to 0.063 N m RMS).
   CHECK(tared < 0.5 * untared);
   CHECK(tared < 0.1);
+}
+
+// The stops as hard bounds change nothing while the joints stay far from them: the bound towards a stop
+// whose margin is d away, sqrt(2 a d), then exceeds every joint's speed limit, so the resolution gets the
+// speed limits it had without them. The log's own joint angles against the Gen3's stops show that this
+// trial stays there, and the commands are then the same to the bit, with either handling of the bounds.
+TEST_CASE("with the Gen3's stops on, a door trial far from them commands what it does without them") {
+  Simulation sim = door_scene(3);
+  DoorTrialConfig config = DoorTrialConfig::paper();
+  REQUIRE(config.joint_limits.enabled());  // the experiment's a = 2 rad/s^2, 0.1 rad margin
+  const double deceleration = config.joint_limits.deceleration, margin = config.joint_limits.margin;
+  config.joint_limits = {};
+  const vamm::sim::DoorTrialResult free_run = vamm::sim::run_door_trial(sim, config);
+  REQUIRE(free_run.success());
+
+  config.joint_limits = {deceleration, margin};
+  const vamm::Chain<double, 7> arm = vamm::gen3_chain<double>(sim.geometry().tool_length);
+  double least_bound = INFINITY;  // sqrt(2 a d) over the log, d the distance to the nearer margin
+  for (const auto& q : free_run.log.q)
+    for (int j = 0; j < 7; ++j) {
+      const double stop = std::min(q(3 + j) - arm.lower_limits()(j), arm.upper_limits()(j) - q(3 + j));
+      const double d = stop - margin;
+      least_bound = std::min(least_bound, std::sqrt(2.0 * deceleration * d));
+    }
+  CHECK(least_bound > arm.velocity_limits().maxCoeff());
+
+  using vamm::LimitHandling;
+  for (LimitHandling handling : {LimitHandling::Scale, LimitHandling::SaturateInNullSpace}) {
+    config.limit_handling = handling;
+    Simulation same_draws = door_scene(3);  // a scene's noise runs on across trials: a new one
+    const vamm::sim::DoorTrialResult bounded = vamm::sim::run_door_trial(same_draws, config);
+    REQUIRE(bounded.log.size() == free_run.log.size());
+    for (std::size_t k = 0; k < bounded.log.size(); ++k)
+      REQUIRE(bounded.log.command[k] == free_run.log.command[k]);
+    CHECK(bounded.max_door_angle() == free_run.max_door_angle());
+  }
 }

@@ -62,6 +62,7 @@ def cpp_config(cfg, index, seed, law):
     config.ee_tracking_gain = dc["ee_tracking_gain"]
     config.base_tracking_gain = dc["base_tracking_gain"]
     config.arm_conditioning = door.arm_conditioning(dc)
+    config.joint_limits = common.joint_limits(cfg)
     config.wheel_rim_speed_limit = cfg["common"]["wheel_rim_speed_limit_m_s"]
     config.base_hinge_offset = dc["base_hinge_offset_m"]
     config.grasp_in_phase_c = True  # door.trial() closes the gripper in C, at rest
@@ -190,6 +191,10 @@ def test_a_bad_door_trial_configuration_is_refused_naming_the_field():
     config = vsim.DoorTrialConfig.paper()
     config.mapped_obstacles = [vamm.GroundBox([0.0, 0.0], [0.15, 0.15])]  # on the robot's start
     with pytest.raises(ValueError, match="mapped_obstacles"):
+        vsim.run_door_trial(sim, config)
+    config = vsim.DoorTrialConfig.paper()
+    config.joint_limits = vamm.JointPositionLimits(deceleration=2.0, margin=3.0)  # joint 6: 4.46 rad
+    with pytest.raises(ValueError, match="joint_limits.margin = 3"):
         vsim.run_door_trial(sim, config)
     config = vsim.DoorTrialConfig.paper()
     config.tare_duration = float("nan")

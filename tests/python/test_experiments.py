@@ -107,6 +107,55 @@ def test_tracking_keeps_the_elbow_bent_the_way_it_starts(tmp_path):
     np.testing.assert_allclose(runs["on"]["mb_max_mm"], runs["off"]["mb_max_mm"], rtol=0.02)
 
 
+def urdf_stops(source_dir):
+    """The Gen3's stops read straight from its URDF (rad; +-inf for a continuous joint), arm joints 1-7."""
+    import xml.etree.ElementTree as ElementTree
+
+    root = ElementTree.parse(source_dir / "sim" / "models" / "gen3" / "gen3.urdf").getroot()
+    lower, upper = [], []
+    for joint in root.iter("joint"):
+        if joint.get("type") in ("revolute", "continuous"):
+            limit = joint.find("limit")
+            bounded = joint.get("type") == "revolute"
+            lower.append(float(limit.get("lower")) if bounded else -np.inf)
+            upper.append(float(limit.get("upper")) if bounded else np.inf)
+    assert len(lower) == 7
+    return np.array(lower), np.array(upper)
+
+
+def test_the_stops_change_no_command_of_a_run_that_stays_far_from_them(source_dir):
+    """Scenario 2 drives the arm to its workspace boundary. The stops are on by default ([common]
+    joint_stop_*); the run's least distance to one, read from its log against the URDF's own stops, leaves
+    a braking speed sqrt(2 a d) above every joint's speed limit, so the command is that of the run with
+    the stops off, to the bit."""
+    config = common.load_config()
+    spec = {"config": config, "scenario": "scenario2", "seed": 11, "duration_s": 8.0}
+    bounded = tracking.trial(spec)
+    lower, upper = urdf_stops(source_dir)
+    q_arm = bounded["log"]["q"][:, 3:]
+    least = np.min(np.minimum(q_arm - lower, upper - q_arm))
+    assert bounded["metrics"]["stop_distance_min_rad"] == pytest.approx(least, rel=1e-12)
+    c = config["common"]
+    assert c["joint_stop_deceleration_rad_s2"] > 0.0  # on
+    braking_speed = np.sqrt(2.0 * c["joint_stop_deceleration_rad_s2"] * (least - c["joint_stop_margin_rad"]))
+    assert braking_speed > max(bounded["metrics"]["joint_speed_limit_rad_s"])
+
+    off = common.load_config()
+    off["common"]["joint_stop_deceleration_rad_s2"] = 0.0
+    free = tracking.trial(dict(spec, config=off))
+    np.testing.assert_array_equal(bounded["log"]["v"], free["log"]["v"])
+
+
+def test_a_stop_margin_leaving_no_room_is_refused_naming_it():
+    config = common.load_config()
+    config["common"]["joint_stop_margin_rad"] = 3.0  # joint 6's stops are 4.46 rad apart
+    with pytest.raises(ValueError, match=r"joint_limits.margin = 3"):
+        tracking.trial({"config": config, "scenario": "scenario1", "seed": 1, "duration_s": 0.01})
+    config["common"]["joint_stop_margin_rad"] = -0.1
+    with pytest.raises(ValueError, match=r"joint_limits.margin = -0.1"):
+        common.joint_limits(config)
+
+
 def test_tracking_limit_handling_is_named_in_the_config():
     import vamm
 

@@ -147,6 +147,22 @@ def start_at_paper_q0(config, seed):
     return sim, wmm, pose0[:3, 3].copy(), quat_from_matrix(pose0[:3, :3]), np.asarray(q[:2]).copy()
 
 
+def joint_limits(config):
+    """The stops as every experiment's controller keeps them ([common] joint_stop_*)."""
+    import vamm
+
+    c = config["common"]
+    return vamm.JointPositionLimits(deceleration=c["joint_stop_deceleration_rad_s2"],
+                                    margin=c["joint_stop_margin_rad"])
+
+
+def stop_distance_min(q_arm, chain):
+    """The least distance (rad) of any of the chain's joints to one of its stops over a log of arm angles
+    (one row per sample): how near the run came to where vamm.JointPositionLimits act."""
+    q = np.atleast_2d(q_arm)
+    return float(np.min(np.minimum(q - np.asarray(chain.lower_limits), np.asarray(chain.upper_limits) - q)))
+
+
 def calibrate_sensors(sim, config):
     """The joint torque sensors' sensitivity calibration before a trial, if [common]
     calibrate_torque_sensitivity asks for it (vamm.sim.SensitivityCalibrationPlan.gen3(), with [common]

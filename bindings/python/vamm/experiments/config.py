@@ -20,6 +20,17 @@ CONFIG = {
         # Periods of joint 1's swing (SensitivityCalibrationPlan.swing_cycles); 0 leaves joint 1
         # uncalibrated, for a robot with no room to sweep its arm.
         "calibration_swing_cycles": 3,
+        # Beyond the paper, on: every controller keeps the Gen3's stops (the URDF limits of joints 2, 4
+        # and 6; the others are continuous) as hard velocity bounds (vamm.JointPositionLimits): towards a
+        # stop a joint moves at most sqrt(2 a d), d its distance to the margin, so that it can still brake
+        # there. a = 2 rad/s^2 is a gentle braking rate (from the 1.4 rad/s speed limit to rest over
+        # 0.49 rad in 0.7 s) that the joint servos follow closely; the 0.1 rad (6 deg) margin is a band
+        # that their lag does not cross (examples/08_joint_limits.py: 3-6 mrad into a 20 mrad margin).
+        # The bounds act only within 0.6 rad of a stop's margin (where sqrt(2 a d) < 1.4 rad/s); the
+        # experiments' joints stay farther (their JSONs report stop_distance_min_rad), so the commands are
+        # the same as without the bounds. 0 deceleration turns them off.
+        "joint_stop_deceleration_rad_s2": 2.0,
+        "joint_stop_margin_rad": 0.1,
     },
     "tracking": {
         # Sec. 4.2: x_e^d = x_e0 + [R_e sin(pi t/10), -R_e/2 sin(pi t/5), 0, 0, 0, 0],

@@ -187,7 +187,7 @@ def prepare(spec):
     controller = vamm.Controller(wmm, gains, base_rows=dc["base_rows"],
                                  ee_tracking_gain=dc["ee_tracking_gain"],
                                  base_tracking_gain=dc["base_tracking_gain"],
-                                 arm_conditioning=arm_conditioning(dc))
+                                 arm_conditioning=arm_conditioning(dc), joint_limits=common.joint_limits(cfg))
     controller.reset(p0, quat0)
 
     true_door = vamm.Door()
@@ -547,6 +547,8 @@ def arm_sigma_min(q_arm, tool_length):
 
 
 def metrics(log, cfg):
+    import vamm
+
     t = log["t"][:, 0]
     mb = np.linalg.norm(log["base_ref"][:, :2] - log["base"][:, :2], axis=1) * 1e3
     de = log["phase"][:, 0] >= 4
@@ -571,6 +573,8 @@ def metrics(log, cfg):
         "min_arm_sigma_de": float(arm_sigma_min(log["q"][de, 3:], log["tool_length"][0]).min()) if de.any()
         else float("nan"),
         "door_angle_rad": float(log["door"][:, 0].max()),
+        "stop_distance_min_rad": common.stop_distance_min(log["q"][:, 3:],
+                                                         vamm.Chain.gen3(float(log["tool_length"][0]))),
         "oscillation_force_pp_n": oscillation(log["estimated"][de, :3], t[de], cutoff),
         "oscillation_torque_pp_nm": oscillation(log["estimated"][de, 3:], t[de], cutoff),
         "duration_s": float(t[-1]),
@@ -600,6 +604,7 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
                  "regrasped": int(sum(r["metrics"]["grasp_attempts"] > 1 for r in mine))}
         for key in METRICS + PUSH_METRICS + HINGE_METRICS + REPLAN_METRICS:
             block[key] = common.mean_std([r["metrics"][key] for r in mine])
+        block["stop_distance_min_rad"] = min(r["metrics"]["stop_distance_min_rad"] for r in mine)
         block["base_travel_m"] = np.mean([r["metrics"]["base_travel_m"] for r in mine], axis=0).tolist()
         failure_keys = ("grasped", "latch_released", "finished", "final_phase", "grasp_attempts")
         block["failures"] = [{k: r["metrics"][k] for k in failure_keys} for r in mine if not r["success"]]

@@ -56,7 +56,8 @@ def trial(spec):
     sim, wmm, p0, quat0, b0 = common.start_at_paper_q0(cfg, spec["seed"])
     controller = vamm.Controller(wmm, vamm.paper_nominal_gains(), base_rows=[0, 1],
                                  ee_tracking_gain=cfg["tracking"]["ee_tracking_gain"],
-                                 base_tracking_gain=cfg["tracking"]["base_tracking_gain"])
+                                 base_tracking_gain=cfg["tracking"]["base_tracking_gain"],
+                                 joint_limits=common.joint_limits(cfg))
     controller.reset(p0, quat0)
     dt = sim.control_period
     steps = int(round(duration / dt))

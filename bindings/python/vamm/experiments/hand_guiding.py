@@ -59,7 +59,8 @@ def trial(spec):
     sim, wmm, p0, quat0, b0 = common.start_at_paper_q0(cfg, spec["seed"])
     controller = vamm.Controller(wmm, admittance_parameters(law), base_rows=[0, 1],
                                  ee_tracking_gain=cfg["tracking"]["ee_tracking_gain"],
-                                 base_tracking_gain=cfg["tracking"]["base_tracking_gain"])
+                                 base_tracking_gain=cfg["tracking"]["base_tracking_gain"],
+                                 joint_limits=common.joint_limits(cfg))
     controller.reset(p0, quat0)
     tool_p0, tool_q0 = (np.asarray(a).copy() for a in sim.tool_pose)
     if variant == "translational":
@@ -109,8 +110,8 @@ def trial(spec):
                                            np.ravel(getattr(gains.rotational, part))])
         sim.command(controller.command)
         sim.step()
-    return {"law": law, "variant": variant, "trial": spec["trial"],
-            "metrics": metrics(log, hand, variant), "log": log}
+    return {"law": law, "variant": variant, "trial": spec["trial"], "metrics": metrics(log, hand, variant),
+            "stop_distance_min_rad": common.stop_distance_min(log["q"][:, 3:], wmm.arm), "log": log}
 
 
 def metrics(log, hand, variant):
@@ -152,6 +153,8 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
         for law in LAWS:
             mine = [r["metrics"] for r in results if r["law"] == law and r["variant"] == variant]
             block[law] = {key: common.mean_std([m[key] for m in mine]) for key in keys}
+            block[law]["stop_distance_min_rad"] = min(r["stop_distance_min_rad"] for r in results
+                                                      if r["law"] == law and r["variant"] == variant)
             per_law[(variant, law)] = mine
         block["welch_p"] = welch(per_law, variant, keys)
         if variant == "translational":

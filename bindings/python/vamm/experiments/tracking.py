@@ -54,7 +54,7 @@ def trial(spec):
     controller = vamm.Controller(wmm, vamm.paper_nominal_gains(), base_rows=tc["base_rows"],
                                  ee_tracking_gain=tc["ee_tracking_gain"],
                                  base_tracking_gain=tc["base_tracking_gain"], joint_range=joint_range(tc),
-                                 limit_handling=limit_handling(tc))
+                                 joint_limits=common.joint_limits(cfg), limit_handling=limit_handling(tc))
     controller.reset(p0, quat0)
     dt = sim.control_period
     w = np.pi / 10.0
@@ -99,6 +99,7 @@ def trial(spec):
         "command_within_limits": bool(np.all(peak_command <= limits * (1.0 + 1e-9))),
         # Joint 4's least angle: below FLIPPED_BELOW_RAD the elbow has flipped through its stretch.
         "elbow_min_rad": float(log["q"][:, 6].min()),
+        "stop_distance_min_rad": common.stop_distance_min(log["q"][:, 3:], wmm.arm),
     }
     return {"scenario": scenario, "metrics": metrics, "log": log}
 

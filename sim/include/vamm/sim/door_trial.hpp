@@ -47,7 +47,9 @@
 #include "vamm/error.hpp"
 #include "vamm/gains.hpp"
 #include "vamm/gen3.hpp"
+#include "vamm/joint_limits.hpp"
 #include "vamm/mobile_manipulator.hpp"
+#include "vamm/redundancy.hpp"
 #include "vamm/sim/runner.hpp"
 #include "vamm/sim/scene.hpp"
 #include "vamm/sim/simulation.hpp"
@@ -72,6 +74,10 @@ struct DoorTrialConfig {
   double ee_tracking_gain = 40.0;      // K_e of eq. 9 (Sec. 4.2)
   double base_tracking_gain = 20.0;    // K_b
   ArmConditioning<double> arm_conditioning;  // beyond the paper: off (gain 0) by default
+  // Beyond the paper: the Gen3's stops as hard velocity bounds (joint_limits.hpp), off by default (on in
+  // paper()), and how the resolution keeps the command within its bounds (redundancy.hpp).
+  JointPositionLimits<double> joint_limits;
+  LimitHandling limit_handling = LimitHandling::Scale;
   double wheel_rim_speed_limit = 1.1;  // m/s, a Ridgeback-class platform's top speed
   // The base stops where the EE keeps its initial planar offset from the base at the grasp, shifted this
   // far toward the hinge side of the handle (m) so that the forearm keeps clear of the latch-side jamb.
@@ -91,7 +97,8 @@ struct DoorTrialConfig {
   // hinge radius 3 cm too long and handle 2 cm too low in the plan, a 40 deg swing asked for, the base
   // taking 0.7 of the grasp point's swing and stopping 0.175 m toward the hinge, the lever let go once
   // the latch has (sequencer.lever_release, beyond the paper), the gripper closing in C, the box of
-  // scenario 1 mapped at its nominal place (0.7, -0.35), 0.3 m square, the handle seen exactly.
+  // scenario 1 mapped at its nominal place (0.7, -0.35), 0.3 m square, the handle seen exactly; and, from
+  // section common, the Gen3's stops kept at 2 rad/s^2 with a 0.1 rad margin.
   // Its scene is door_trial_scene({0.7, -0.35}): SceneSpec::door_opening()'s own box (x 0.95) is in the
   // base's path.
   static DoorTrialConfig paper() {
@@ -104,6 +111,7 @@ struct DoorTrialConfig {
     config.sequencer.lever_release.enabled = true;
     config.base_hinge_offset = 0.175;
     config.grasp_in_phase_c = true;
+    config.joint_limits = {2.0, 0.1};
     config.mapped_obstacles.push_back(
         GroundBox<double>{Eigen::Vector2d(0.7, -0.35), Eigen::Vector2d::Constant(0.15)});
     config.perception_offset = Door<double>(true_door).grasp_position(0.0, 0.0) -
@@ -146,6 +154,12 @@ struct DoorTrialConfig {
     if (!start.allFinite()) return Validation::failure("start", 0.0, "must be finite");
     const Validation conditioning = arm_conditioning.validate();
     if (!conditioning.valid()) return conditioning;
+    // The margins against the chain's own stops are checked where the controller is built.
+    const Validation limits = joint_limits.validate();
+    if (!limits.valid()) return limits;
+    if (limit_handling != LimitHandling::Scale && limit_handling != LimitHandling::SaturateInNullSpace)
+      return Validation::failure("limit_handling", double(int(limit_handling)),
+                                 "must be Scale or SaturateInNullSpace");
     return replan.validate();
   }
 };
@@ -399,6 +413,8 @@ DoorTrialResult run_door_trial_with(Simulation& sim, const DoorTrialConfig& conf
   controller_config.ee_tracking_gain.setConstant(config.ee_tracking_gain);
   controller_config.base_tracking_gain.setConstant(config.base_tracking_gain);
   controller_config.arm_conditioning = config.arm_conditioning;
+  controller_config.joint_limits = config.joint_limits;
+  controller_config.limit_handling = config.limit_handling;
   Controller controller(wmm, controller_config);
   controller.reset(ee0);
   DoorTrialReference reference(config, ee0, q0.head<3>(), sim.control_period());
