@@ -377,7 +377,11 @@ enum class LimitHandling : std::uint8_t {
   // levels re-solved with the held velocity's effect subtracted from their task velocities, until v fits;
   // the other inputs then do the held one's share of each task. An input is held only while the levels
   // still solve and the EE level stays as undamped as it was without it (else the EE task would give
-  // way); what still does not fit is scaled as by Scale. At most one re-solve per input.
+  // way); what still does not fit is scaled as by Scale. At most one re-solve per input. Holding an input
+  // in every level gives, while the levels are undamped, the command of the per-level saturation of the
+  // multi-task SNS (the level that takes the input past its bound holds it just above itself, and the
+  // levels above keep their solution): both meet the levels above, the hold and the rest in that order,
+  // least-norm in what is left.
   SaturateInNullSpace,
 };
 

@@ -398,3 +398,91 @@ TEST_CASE("saturation in the null space refuses a hold that would damp the EE le
   CHECK((result.velocity.head<2>().array().abs() <= 0.02).all());
   CHECK(std::max(std::abs(result.velocity(0)), std::abs(result.velocity(1))) == 0.02);
 }
+
+// Holding an input in every level, as LimitHandling::SaturateInNullSpace does, against the per-level
+// saturation of Flacco, De Luca and Khatib's multi-task SNS, where the level that takes an input past its
+// bound holds it by a level of its own just above it and the levels above keep their solution. While the
+// levels are undamped the two are the same command: both meet the levels above, the hold and the level
+// itself in that order of priority, least-norm in what is left. The per-level reference by SVD:
+// v_1 = J^+ x_e, N_1 = I - J^+ J; the hold A_h = e_i^T N_1, v_h = v_1 + A_h^+ (b - v_1,i),
+// N_h = N_1 - A_h^+ A_h; then v = v_h + (J_b N_h)^+ (x_b - J_b v_h).
+namespace {
+
+Vector11 held_below_ee(const Matrix6x11& j, const Matrix2x11& jb, const Vector6& xe,
+                       const Eigen::Vector2d& xb, int input, double bound) {
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(kInputs, kInputs);
+  const Eigen::MatrixXd j_pinv = svd_pinv(j);
+  const Eigen::MatrixXd n1 = identity - j_pinv * j;
+  const Vector11 v1 = j_pinv * xe;
+  const Eigen::MatrixXd hold = n1.row(input);
+  const Eigen::MatrixXd hold_pinv = svd_pinv(hold);
+  const Vector11 vh = v1 + hold_pinv * (bound - v1(input));
+  const Eigen::MatrixXd nh = n1 - hold_pinv * hold;
+  return vh + svd_pinv(jb * nh) * (xb - jb * vh);
+}
+
+}  // namespace
+
+TEST_CASE("an input that only the base level takes past its bound is held as the per-level SNS holds it") {
+  const auto [j, jb, xe] = gen3_reach();
+  const Eigen::Vector2d xb(0.0, 0.0);
+  const Levels levels = eq6_levels(j, jb, xe, xb);
+  // Joint 4's bound between the EE level's share and the whole command's: only the base level exceeds it.
+  const double ee_share = std::abs(levels.ee(7)), whole = std::abs(levels.ee(7) + levels.base(7));
+  REQUIRE(ee_share < whole);
+  Resolution::Config config = undamped_config();
+  config.velocity_limits.setConstant(100.0);
+  config.velocity_limits(7) = 0.5 * (ee_share + whole);
+  config.limit_handling = vamm::LimitHandling::SaturateInNullSpace;
+  Resolution resolution{config};
+  REQUIRE(resolution.solve(j, jb, xe, xb) == vamm::Status::Ok);
+  const vamm::PrioritizedResult<double, kInputs>& result = resolution.result();
+  const Vector11& v = result.velocity;
+  CHECK(result.held_inputs == 1);
+  CHECK(result.ee.scale == 1.0);
+  CHECK(result.base.scale == 1.0);
+  CHECK(v(7) == -config.velocity_limits(7));
+  CHECK((j * v - xe).norm() < 1e-9);
+  CHECK((jb * v - xb).norm() < 1e-9);
+  const Vector11 reference = held_below_ee(j, jb, xe, xb, 7, -config.velocity_limits(7));
+  CHECK((v - reference).norm() < 1e-9 * v.norm());
+}
+
+TEST_CASE("an input that only the null-space level takes past its bound is held as per-level SNS holds it") {
+  // v_0 turns joint 1 fast, which the base's free yaw lets it do within both tasks; the two tasks alone
+  // leave it well within its bound. The per-level reference: eq. 6's v_2 and N_2 by SVD, the hold
+  // A_h = e_1^T N_2 on top, then N_h v_0.
+  const auto [j, jb, xe] = gen3_reach();
+  const Eigen::Vector2d xb(0.01, -0.01);
+  const Levels levels = eq6_levels(j, jb, xe, xb);
+  const Vector11 two_levels = levels.ee + levels.base;
+  Vector11 secondary = Vector11::Zero();
+  secondary(4) = 2.0;   // joint 1
+  secondary(9) = -0.5;  // joint 6
+  Resolution::Config config = undamped_config();
+  config.velocity_limits.setConstant(100.0);
+  config.velocity_limits(4) = std::abs(two_levels(4)) + 0.05;
+  config.limit_handling = vamm::LimitHandling::SaturateInNullSpace;
+  Resolution resolution{config};
+  REQUIRE(resolution.solve(j, jb, xe, xb, secondary) == vamm::Status::Ok);
+  const vamm::PrioritizedResult<double, kInputs>& result = resolution.result();
+  const Vector11& v = result.velocity;
+  CHECK(result.held_inputs == 1);
+  CHECK(result.secondary.scale == 1.0);
+  CHECK(std::abs(v(4)) == config.velocity_limits(4));
+  CHECK((j * v - xe).norm() < 1e-9);
+  CHECK((jb * v - xb).norm() < 1e-9);
+
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(kInputs, kInputs);
+  const Eigen::Matrix<double, 8, kInputs> stacked = (Eigen::Matrix<double, 8, kInputs>() << j, jb).finished();
+  const Eigen::MatrixXd stacked_pinv = svd_pinv(stacked);
+  const Eigen::MatrixXd n2 = identity - stacked_pinv * stacked;
+  const Vector11 free_secondary = two_levels + n2 * secondary;
+  REQUIRE(std::abs(free_secondary(4)) > config.velocity_limits(4));  // v_0 alone takes it past
+  const double bound = std::copysign(config.velocity_limits(4), free_secondary(4));
+  const Eigen::MatrixXd hold = n2.row(4);
+  const Eigen::MatrixXd hold_pinv = svd_pinv(hold);
+  const Vector11 vh = two_levels + hold_pinv * (bound - two_levels(4));
+  const Vector11 reference = vh + (n2 - hold_pinv * hold) * secondary;
+  CHECK((v - reference).norm() < 1e-9 * v.norm());
+}

@@ -87,6 +87,34 @@ def test_saturation_holds_joint4_and_solves_eq6_with_the_rest():
     np.testing.assert_allclose(v, expected, atol=1e-9 * np.linalg.norm(v))
 
 
+def test_a_hold_that_only_the_base_level_causes_is_the_per_level_sns_command():
+    """Joint 4's bound between the EE level's share and the whole command's: only the base level takes it
+    past. Holding it in every level gives, undamped, the per-level saturation of the multi-task SNS: the
+    EE level as it was, the hold in the EE's null space, then the base level in the null space of both."""
+    wmm = gen3_wmm()
+    J, Jb = wmm.ee_jacobian(q0()), wmm.base_task_jacobian(q0(), rows=[0, 1])
+    xe = np.array([0.1, 0.0, 0.05, 0.0, 0.0, 0.0])
+    xb = np.zeros(2)
+    Jp = np.linalg.pinv(J)
+    v1 = Jp @ xe
+    whole = eq6(J, Jb, xe, xb)
+    assert abs(v1[JOINT4]) < abs(whole[JOINT4])
+    limits = np.full(11, 100.0)
+    limits[JOINT4] = 0.5 * (abs(v1[JOINT4]) + abs(whole[JOINT4]))
+    undamped = vamm.AdaptiveDamping(0.0, 0.0)
+    held = vamm.prioritized_velocity(J, Jb, xe, xb, velocity_limits=limits, ee_damping=undamped,
+                                     base_damping=undamped, limit_handling=vamm.LimitHandling.SATURATE_IN_NULL_SPACE)
+    assert held.held_inputs == 1
+    bound = np.copysign(limits[JOINT4], whole[JOINT4])
+    N1 = np.eye(11) - Jp @ J
+    hold = N1[JOINT4:JOINT4 + 1]
+    hold_pinv = np.linalg.pinv(hold)
+    vh = v1 + hold_pinv @ [bound - v1[JOINT4]]
+    Nh = N1 - hold_pinv @ hold
+    expected = vh + np.linalg.pinv(Jb @ Nh) @ (xb - Jb @ vh)
+    np.testing.assert_allclose(held.velocity, expected, atol=1e-9 * np.linalg.norm(expected))
+
+
 def test_asymmetric_bounds_let_a_joint_at_its_stop_move_only_away():
     wmm = gen3_wmm()
     J, Jb = wmm.ee_jacobian(q0()), wmm.base_task_jacobian(q0(), rows=[0, 1])
