@@ -26,9 +26,10 @@ CONFIG = {
         # there. a = 2 rad/s^2 is a gentle braking rate (from the 1.4 rad/s speed limit to rest over
         # 0.49 rad in 0.7 s) that the joint servos follow closely; the 0.1 rad (6 deg) margin is a band
         # that their lag does not cross (examples/08_joint_limits.py: 3-6 mrad into a 20 mrad margin).
-        # The bounds act only within 0.6 rad of a stop's margin (where sqrt(2 a d) < 1.4 rad/s); the
-        # experiments' joints stay farther (their JSONs report stop_distance_min_rad), so the commands are
-        # the same as without the bounds. 0 deceleration turns them off.
+        # The bounds act only within 0.49 rad of a margin (0.59 rad of a stop), where sqrt(2 a d) falls
+        # below the 1.3963 rad/s speed limit; the experiments' joints stay farther (their JSONs report
+        # stop_distance_min_rad), so the commands are the same as without the bounds. 0 deceleration
+        # turns them off.
         "joint_stop_deceleration_rad_s2": 2.0,
         "joint_stop_margin_rad": 0.1,
     },
