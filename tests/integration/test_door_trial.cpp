@@ -230,9 +230,8 @@ TEST_CASE("with the Gen3's stops on, a door trial far from them commands what it
   double least_bound = INFINITY;  // sqrt(2 a d) over the log, d the distance to the nearer margin
   for (const auto& q : free_run.log.q)
     for (int j = 0; j < 7; ++j) {
-      const double stop = std::min(q(3 + j) - arm.lower_limits()(j), arm.upper_limits()(j) - q(3 + j));
-      const double d = stop - margin;
-      least_bound = std::min(least_bound, std::sqrt(2.0 * deceleration * d));
+      const double to_stop = std::min(q(3 + j) - arm.lower_limits()(j), arm.upper_limits()(j) - q(3 + j));
+      least_bound = std::min(least_bound, std::sqrt(2.0 * deceleration * (to_stop - margin)));
     }
   CHECK(least_bound > arm.velocity_limits().maxCoeff());
 
