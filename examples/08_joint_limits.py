@@ -1,5 +1,5 @@
 """Joint position limits in MuJoCo (beyond the paper): a soft stop for joint 4 set 0.3 rad below its
-angle at the paper's q0, inside the Gen3's hardware range, as a URDF with narrowed limits gives it. The
+angle at the paper's q0, inside the Gen3's hardware range (vamm.Chain.with_position_limits). The
 EE reference reaches 0.2 m outwards at 0.1 m/s while the base reference holds, which would take the elbow
 through that stop. Three runs of the velocity-servoed robot:
   - no limits: joint 4 passes the stop;
@@ -10,35 +10,33 @@ through that stop. Three runs of the velocity-servoed robot:
 Prints the least joint 4 angle against the stop, and the largest EE and base errors; exits non-zero
 unless the limited runs keep joint 4 off the stop and the saturation keeps the EE closer to its path."""
 
-import pathlib
 import sys
 
 import numpy as np
 
 import vamm
 import vamm.sim
+from vamm.experiments import common
 
-URDF = pathlib.Path(__file__).resolve().parents[1] / "sim" / "models" / "gen3" / "gen3.urdf"
 STOP_BELOW_Q0 = 0.3  # rad
 MARGIN = 0.02  # rad: room for the servos' lag past the bound (they overshoot the margin by 3-6 mrad here)
 DECELERATION = 2.0  # rad/s^2, a fraction of what the Gen3's actuators give (39 N m on joint 4)
 DURATION, REACH_SPEED, REACH = 3.0, 0.1, 0.2  # s, m/s, m
 
 
-def chain_with_joint4_stop(lower):
-    xml = URDF.read_text()
-    original = '<limit lower="-2.66" upper="2.66"'  # joint 4's
-    return vamm.Chain.from_urdf_string(xml.replace(original, f'<limit lower="{lower!r}" upper="2.66"'),
-                                       "base_link", "tool_frame")
+def wmm_with_joint4_stop(sim, lower):
+    """The controller's model of the robot with joint 4's lower stop at `lower` (a soft stop)."""
+    arm = vamm.Chain.gen3(sim.geometry.tool_length)
+    lower_limits = np.asarray(arm.lower_limits)
+    lower_limits[3] = lower
+    narrowed = arm.with_position_limits(lower_limits, arm.upper_limits)
+    return common.wmm_model(sim, common.load_config(), narrowed)
 
 
 def run(stop, **options):
     sim = vamm.sim.load("hand_guiding", seed=1)
     sim.reset(vamm.sim.Simulation.paper_q0())
-    g = sim.geometry
-    wmm = vamm.MobileManipulator(sim.mecanum_base(), chain_with_joint4_stop(stop),
-                                 mount_xyz=np.asarray(g.mount_position), mount_yaw=g.mount_yaw,
-                                 wheel_speed_limit=1.1 / g.wheel_radius)
+    wmm = wmm_with_joint4_stop(sim, stop)
     controller = vamm.Controller(wmm, base_rows=[0, 1], **options)
     q = sim.measurement.q
     pose = wmm.ee_pose(q)
@@ -65,15 +63,20 @@ def run(stop, **options):
     return least_joint4, ee_error, base_error
 
 
-def main():
+def three_runs(run):
+    """The stop, and run(stop, **options) without limits, with them scaled and with them saturated."""
     stop = float(vamm.gen3_q0()[3] - STOP_BELOW_Q0)
     limits = vamm.JointPositionLimits(deceleration=DECELERATION, margin=MARGIN)
-    runs = {
+    return stop, {
         "no limits": run(stop),
         "limits, scaled": run(stop, joint_limits=limits),
         "limits, saturated": run(stop, joint_limits=limits,
                                  limit_handling=vamm.LimitHandling.SATURATE_IN_NULL_SPACE),
     }
+
+
+def main():
+    stop, runs = three_runs(run)
     print(f"joint 4's stop at {stop:.3f} rad, margin {MARGIN} rad; EE reaches {REACH} m out, base held")
     print(f"{'run':18s} {'least q4 - stop/rad':>20s} {'EE error max/mm':>16s} {'base error max/mm':>18s}")
     for name, (least, ee, base) in runs.items():

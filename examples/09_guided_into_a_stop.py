@@ -1,7 +1,7 @@
 """Hand guiding into a joint stop in MuJoCo (beyond the paper). An operator's hand (the harness's
 spring-damper, 8000 N/m and 60 N s/m) pulls the tool PULL m outwards over PULL_TIME s under the paper's
 variable admittance, while the base reference holds. Joint 4 has a soft stop 0.3 rad below its angle at q0
-(a URDF with narrowed limits, as examples/08_joint_limits.py), which the pull takes the elbow through. The
+(vamm.Chain.with_position_limits, as examples/08_joint_limits.py), which the pull takes the elbow through. The
 controller reads the simulator's true tool wrench, as from an ideal wrist force sensor, so that only the
 limits differ between the three runs:
   - no limits: joint 4 passes the stop, the tool follows the hand;
@@ -16,7 +16,7 @@ Prints the least joint 4 angle against the stop, the operator's peak force, how 
 moved; exits non-zero unless saturation keeps joint 4 off the stop (which the run without limits passes)
 and leaves the operator a lower peak force than scaling."""
 
-import pathlib
+import importlib
 import sys
 
 import numpy as np
@@ -24,26 +24,16 @@ import numpy as np
 import vamm
 import vamm.sim
 
-URDF = pathlib.Path(__file__).resolve().parents[1] / "sim" / "models" / "gen3" / "gen3.urdf"
-STOP_BELOW_Q0 = 0.3  # rad
-MARGIN, DECELERATION = 0.02, 2.0  # rad, rad/s^2: as examples/08_joint_limits.py
+# The soft stop, the robot's model with it and the three runs, from examples/08_joint_limits.py beside this.
+STOP_EXAMPLE = importlib.import_module("08_joint_limits")
+MARGIN = STOP_EXAMPLE.MARGIN
 PULL, PULL_START, PULL_TIME, DURATION = 0.2, 0.5, 3.0, 5.0  # m, s, s, s: a slow, steady pull
-
-
-def chain_with_joint4_stop(lower):
-    xml = URDF.read_text()
-    original = '<limit lower="-2.66" upper="2.66"'  # joint 4's
-    return vamm.Chain.from_urdf_string(xml.replace(original, f'<limit lower="{lower!r}" upper="2.66"'),
-                                       "base_link", "tool_frame")
 
 
 def run(stop, **options):
     sim = vamm.sim.load("hand_guiding", seed=1)
     sim.reset(vamm.sim.Simulation.paper_q0())
-    g = sim.geometry
-    wmm = vamm.MobileManipulator(sim.mecanum_base(), chain_with_joint4_stop(stop),
-                                 mount_xyz=np.asarray(g.mount_position), mount_yaw=g.mount_yaw,
-                                 wheel_speed_limit=1.1 / g.wheel_radius)
+    wmm = STOP_EXAMPLE.wmm_with_joint4_stop(sim, stop)
     controller = vamm.Controller(wmm, vamm.paper_variable_parameters(), base_rows=[0, 1], **options)
     q = sim.measurement.q
     pose = wmm.ee_pose(q)
@@ -72,14 +62,7 @@ def run(stop, **options):
 
 
 def main():
-    stop = float(vamm.gen3_q0()[3] - STOP_BELOW_Q0)
-    limits = vamm.JointPositionLimits(deceleration=DECELERATION, margin=MARGIN)
-    runs = {
-        "no limits": run(stop),
-        "limits, scaled": run(stop, joint_limits=limits),
-        "limits, saturated": run(stop, joint_limits=limits,
-                                 limit_handling=vamm.LimitHandling.SATURATE_IN_NULL_SPACE),
-    }
+    stop, runs = STOP_EXAMPLE.three_runs(run)
     print(f"joint 4's stop at {stop:.3f} rad, margin {MARGIN} rad; the hand pulls {PULL} m out, base held")
     print(f"{'run':18s} {'least q4 - stop/rad':>20s} {'peak force/N':>13s} {'tool moved/mm':>14s} "
           f"{'base moved/mm':>14s}")

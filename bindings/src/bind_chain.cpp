@@ -75,6 +75,18 @@ void bind_chain(py::module_& m) {
           },
           py::arg("tool_length") = kGen3ToolLength<double>,
           "The Kinova Gen3 7-DoF, base_link to a tool point tool_length beyond the flange.")
+      .def(
+          "with_position_limits",
+          [](py::object self, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+            py::object chain = py::cast(self.cast<const ChainXd&>().with_position_limits(lower, upper));
+            for (const char* names : {"joint_names", "link_names"})
+              if (py::hasattr(self, names)) chain.attr(names) = self.attr(names);
+            return chain;
+          },
+          py::arg("lower"), py::arg("upper"),
+          "The same chain with other position limits (rad or m; +-inf for none), e.g. soft stops inside\n"
+          "the hardware's that vamm.JointPositionLimits then keeps. ValueError naming the joint whose\n"
+          "lower limit is above its upper one.")
       .def_property_readonly("joints", &ChainXd::joints)
       .def_property_readonly("lower_limits",
                              [](const ChainXd& c) { return Eigen::VectorXd(c.lower_limits()); })

@@ -118,6 +118,25 @@ class Chain {
   // The same joints with another tool offset (pose of the tool in the last moving frame).
   Chain with_tool(const Transform& tool_offset) const { return Chain(joints_.data(), count_, tool_offset); }
 
+  // The same chain with other position limits, one pair per joint (+-inf for none): soft stops inside
+  // the hardware's for a task or a work cell, which JointPositionLimits then keeps. Throws vamm::Error
+  // on a size other than joints() ("position_limits"), or naming the joint whose lower limit is NaN or
+  // above its upper one, as the constructor does.
+  template <typename DerivedLo, typename DerivedUp>
+  Chain with_position_limits(const Eigen::MatrixBase<DerivedLo>& lower,
+                             const Eigen::MatrixBase<DerivedUp>& upper) const {
+    const Eigen::Index wrong = lower.size() != count_ ? lower.size() : upper.size();
+    if (wrong != count_)
+      require(Validation::failure("position_limits", double(wrong),
+                                  "need one lower and one upper limit per joint"));
+    JointList joints = joints_;
+    for (int i = 0; i < count_; ++i) {
+      joints[index(i)].lower = lower(i);
+      joints[index(i)].upper = upper(i);
+    }
+    return Chain(joints.data(), count_, tool_offset_);
+  }
+
   Validation validate() const noexcept { return validation_; }
   bool valid() const noexcept { return validation_.valid(); }
 

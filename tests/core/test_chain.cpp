@@ -191,3 +191,26 @@ TEST_CASE("the chain instantiates for float and agrees with double") {
   REQUIRE(reference.update(vamm::gen3_q0<double>()) == vamm::Status::Ok);
   CHECK((single.jacobian().cast<double>() - reference.jacobian()).norm() < 1e-5);
 }
+
+TEST_CASE("a chain with narrowed position limits keeps its kinematics and refuses crossed limits") {
+  const auto chain = vamm::gen3_chain<double>();
+  Eigen::Matrix<double, 7, 1> lower = chain.lower_limits(), upper = chain.upper_limits();
+  lower(3) = 0.6;  // a soft stop for joint 4, inside the Gen3's -2.66
+  upper(0) = 1.0;  // and one on a continuous joint
+  auto narrowed = chain.with_position_limits(lower, upper);
+  CHECK(narrowed.lower_limits() == lower);
+  CHECK(narrowed.upper_limits() == upper);
+  CHECK(narrowed.velocity_limits() == chain.velocity_limits());
+  CHECK(narrowed.effort_limits() == chain.effort_limits());
+  auto original = chain;
+  const Eigen::Matrix<double, 7, 1> q = Eigen::Matrix<double, 7, 1>::LinSpaced(-0.5, 1.2);
+  REQUIRE(original.update(q) == vamm::Status::Ok);
+  REQUIRE(narrowed.update(q) == vamm::Status::Ok);
+  CHECK(narrowed.jacobian() == original.jacobian());  // the same joints, frames and tool
+  CHECK(narrowed.tool_pose().matrix() == original.tool_pose().matrix());
+
+  lower(5) = 3.0;  // above joint 6's upper limit
+  CHECK_THROWS_WITH(chain.with_position_limits(lower, upper), Catch::Contains("joint index = 5: lower"));
+  CHECK_THROWS_WITH(chain.with_position_limits(Eigen::VectorXd::Zero(6), upper),
+                    Catch::Contains("position_limits = 6"));
+}

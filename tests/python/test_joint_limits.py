@@ -153,6 +153,29 @@ def gen3_with_joint4_stop(source_dir, lower):
     return vamm.Chain.from_urdf_string(xml, "base_link", "tool_frame")
 
 
+def test_narrowed_position_limits_are_those_of_a_urdf_with_them(source_dir):
+    """Chain.with_position_limits against the URDF parser on the Gen3 description with joint 4's lower
+    limit edited: the same limits, and the same kinematics as the chain it came from."""
+    stop = 0.6
+    urdf_chain = gen3_with_joint4_stop(source_dir, stop)
+    chain = vamm.Chain.gen3()
+    lower = np.asarray(chain.lower_limits)
+    lower[3] = stop
+    narrowed = chain.with_position_limits(lower, chain.upper_limits)
+    np.testing.assert_array_equal(narrowed.lower_limits, urdf_chain.lower_limits)
+    np.testing.assert_array_equal(narrowed.upper_limits, urdf_chain.upper_limits)
+    np.testing.assert_array_equal(narrowed.velocity_limits, chain.velocity_limits)
+    assert narrowed.joint_names == chain.joint_names
+    q = np.linspace(-0.5, 1.2, 7)
+    np.testing.assert_array_equal(narrowed.jacobian(q), chain.jacobian(q))
+    np.testing.assert_allclose(narrowed.forward(q), urdf_chain.forward(q), atol=1e-12)
+    lower[5] = 3.0  # above joint 6's upper limit
+    with pytest.raises(ValueError, match="joint index = 5: lower position limit must be <= upper limit"):
+        chain.with_position_limits(lower, chain.upper_limits)
+    with pytest.raises(ValueError, match="position_limits = 6"):
+        chain.with_position_limits(np.zeros(6), chain.upper_limits)
+
+
 def reach_out(wmm, **options):
     """The EE reference moves 0.2 m outwards at 0.1 m/s while the base reference holds; 3 s at 1 ms."""
     controller = vamm.Controller(wmm, **options)

@@ -121,14 +121,15 @@ def conjugate(q):
     return vamm.quat_inverse(np.asarray(q, dtype=float))
 
 
-def wmm_model(sim, config):
-    """The controller's model of the simulated WMM: its mecanum base, the Gen3 with the scene's tool,
-    mounted as wmm.xml states, wheels limited to the configured rim speed."""
+def wmm_model(sim, config, arm=None):
+    """The controller's model of the simulated WMM: its mecanum base, the Gen3 with the scene's tool (or
+    the chain `arm`, e.g. the Gen3 with narrowed stops), mounted as wmm.xml states, wheels limited to the
+    configured rim speed."""
     import vamm
 
     g = sim.geometry
     limit = config["common"]["wheel_rim_speed_limit_m_s"] / g.wheel_radius
-    return vamm.MobileManipulator(sim.mecanum_base(), vamm.Chain.gen3(g.tool_length),
+    return vamm.MobileManipulator(sim.mecanum_base(), arm or vamm.Chain.gen3(g.tool_length),
                                   mount_xyz=np.asarray(g.mount_position), mount_yaw=g.mount_yaw,
                                   wheel_speed_limit=limit)
 
