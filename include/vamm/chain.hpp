@@ -125,14 +125,18 @@ class Chain {
   template <typename DerivedLo, typename DerivedUp>
   Chain with_position_limits(const Eigen::MatrixBase<DerivedLo>& lower,
                              const Eigen::MatrixBase<DerivedUp>& upper) const {
-    const Eigen::Index wrong = lower.size() != count_ ? lower.size() : upper.size();
-    if (wrong != count_)
-      require(Validation::failure("position_limits", double(wrong),
-                                  "need one lower and one upper limit per joint"));
+    const bool sized = lower.size() == count_ && upper.size() == count_;
+    if (!sized) {
+      const Eigen::Index size = lower.size() != count_ ? lower.size() : upper.size();
+      require(Validation::failure("position_limits", double(size), "need one lower and one upper per joint"));
+    }
+    // Without exceptions a wrong size leaves NaN limits: the chain then fails its own validation, and
+    // update() answers InvalidConfiguration.
+    constexpr Scalar kNaN = std::numeric_limits<Scalar>::quiet_NaN();
     JointList joints = joints_;
     for (int i = 0; i < count_; ++i) {
-      joints[index(i)].lower = lower(i);
-      joints[index(i)].upper = upper(i);
+      joints[index(i)].lower = sized ? Scalar(lower(i)) : kNaN;
+      joints[index(i)].upper = sized ? Scalar(upper(i)) : kNaN;
     }
     return Chain(joints.data(), count_, tool_offset_);
   }

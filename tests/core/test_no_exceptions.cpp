@@ -78,3 +78,20 @@ TEST_CASE("without exceptions a bad tracking gain is refused, and a good configu
   // At rest on its reference with no wrench, the controller commands (numerically) nothing.
   CHECK(good.command().norm() < 1e-9);
 }
+
+TEST_CASE("without exceptions a chain given limits of the wrong size is invalid and refuses to update") {
+  const auto gen3 = vamm::gen3_chain<double>();
+  const vamm::ChainXd chain(&gen3.joint(0), gen3.joints(), gen3.tool_offset());
+  const Eigen::VectorXd six = Eigen::VectorXd::Zero(6);
+  const Eigen::VectorXd upper = chain.upper_limits();
+  vamm::ChainXd narrowed = chain.with_position_limits(six, upper);
+  REQUIRE_FALSE(narrowed.valid());
+  CHECK(std::string(narrowed.validate().field) == "joint index");  // its limits are NaN
+  CHECK(narrowed.update(Eigen::VectorXd::Zero(7)) == vamm::Status::InvalidConfiguration);
+  // The right size gives a valid chain with the new limits.
+  Eigen::VectorXd lower = chain.lower_limits();
+  lower(3) = 0.6;
+  const vamm::ChainXd soft = chain.with_position_limits(lower, upper);
+  REQUIRE(soft.valid());
+  CHECK(soft.lower_limits()(3) == 0.6);
+}
