@@ -385,6 +385,14 @@ enum class LimitHandling : std::uint8_t {
   SaturateInNullSpace,
 };
 
+// A LimitHandling read from a configuration must be one of its values (a cast integer may be neither).
+inline Validation validate_limit_handling(LimitHandling handling) noexcept {
+  if (handling != LimitHandling::Scale && handling != LimitHandling::SaturateInNullSpace)
+    return Validation::failure("limit_handling", static_cast<double>(handling),
+                               "must be Scale or SaturateInNullSpace");
+  return {};
+}
+
 // Configuration of the two-level resolution of eq. 6: EE task first, base task second.
 template <typename Scalar_, int Inputs_>
 struct PrioritizedResolutionConfig {
@@ -407,10 +415,7 @@ struct PrioritizedResolutionConfig {
     for (Eigen::Index i = 0; i < velocity_limits.size(); ++i)
       if (!(velocity_limits(i) > Scalar(0)))
         return Validation::failure("velocity_limits", static_cast<double>(velocity_limits(i)), "must be > 0");
-    if (limit_handling != LimitHandling::Scale && limit_handling != LimitHandling::SaturateInNullSpace)
-      return Validation::failure("limit_handling", static_cast<double>(limit_handling),
-                                 "must be Scale or SaturateInNullSpace");
-    return {};
+    return validate_limit_handling(limit_handling);
   }
 };
 

@@ -110,8 +110,9 @@ def trial(spec):
                                            np.ravel(getattr(gains.rotational, part))])
         sim.command(controller.command)
         sim.step()
-    return {"law": law, "variant": variant, "trial": spec["trial"], "metrics": metrics(log, hand, variant),
-            "stop_distance_min_rad": common.stop_distance_min(log["q"][:, 3:], wmm.arm), "log": log}
+    trial_metrics = metrics(log, hand, variant)
+    trial_metrics["stop_distance_min_rad"] = common.stop_distance_min(log["q"][:, 3:], wmm.arm)
+    return {"law": law, "variant": variant, "trial": spec["trial"], "metrics": trial_metrics, "log": log}
 
 
 def metrics(log, hand, variant):
@@ -153,8 +154,7 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
         for law in LAWS:
             mine = [r["metrics"] for r in results if r["law"] == law and r["variant"] == variant]
             block[law] = {key: common.mean_std([m[key] for m in mine]) for key in keys}
-            block[law]["stop_distance_min_rad"] = min(r["stop_distance_min_rad"] for r in results
-                                                      if r["law"] == law and r["variant"] == variant)
+            block[law]["stop_distance_min_rad"] = min(m["stop_distance_min_rad"] for m in mine)
             per_law[(variant, law)] = mine
         block["welch_p"] = welch(per_law, variant, keys)
         if variant == "translational":

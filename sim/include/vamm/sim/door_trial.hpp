@@ -157,9 +157,8 @@ struct DoorTrialConfig {
     // The margins against the chain's own stops are checked where the controller is built.
     const Validation limits = joint_limits.validate();
     if (!limits.valid()) return limits;
-    if (limit_handling != LimitHandling::Scale && limit_handling != LimitHandling::SaturateInNullSpace)
-      return Validation::failure("limit_handling", double(int(limit_handling)),
-                                 "must be Scale or SaturateInNullSpace");
+    const Validation handling = validate_limit_handling(limit_handling);
+    if (!handling.valid()) return handling;
     return replan.validate();
   }
 };
