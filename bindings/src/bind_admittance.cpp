@@ -16,10 +16,6 @@ using Vec3 = Eigen::Vector3d;
 using Vec4 = Eigen::Vector4d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
-Pose<double> make_pose(const Vec3& position, const Vec4& wxyz) {
-  return Pose<double>{position, from_wxyz(wxyz)};
-}
-
 void bind_parameters(py::module_& m) {
   py::class_<ImpedanceGains<double>>(
       m, "ImpedanceGains",

@@ -23,17 +23,6 @@ using Vec4 = Eigen::Vector4d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using PyBasePath = BasePath<double, kPythonObstacles>;
 using PyDoorSequencer = DoorSequencer<double, kPythonObstacles>;
-using PoseTwist = std::tuple<Vec3, Vec4, Vec6>;
-
-PoseTwist pose_twist(Status status, const Pose<double>& pose, const Twist<double>& twist) {
-  if (status != Status::Ok) throw py::value_error(std::string("vamm: ") + to_string(status));
-  return {pose.position, to_wxyz(pose.orientation), twist};
-}
-
-Pose<double> make_pose(const Vec3& position, const Vec4& wxyz) {
-  return Pose<double>{position, from_wxyz(wxyz)};
-}
-
 void bind_door_model(py::module_& m) {
   py::enum_<HingeSide>(m, "HingeSide", "Side of the hinge as seen from the side the door is pushed from.")
       .value("LEFT", HingeSide::Left)

@@ -115,13 +115,38 @@ void bind_scene(py::module_& m) {
       .def_readwrite("lever_rate", &DoorDynamics::lever_rate)
       .def_readwrite("lever_damping", &DoorDynamics::lever_damping);
 
-  py::class_<SceneSpec>(m, "SceneSpec")
+  py::class_<ValvePlacement>(m, "ValvePlacement",
+                             "The floor point (x, y) below the valve's hub and the yaw of its stem axis "
+                             "out of the valve.")
+      .def(py::init([](double x, double y, double yaw) {
+             return ValvePlacement{x, y, yaw};
+           }),
+           py::arg("x") = 0.85, py::arg("y") = 0.0, py::arg("yaw") = 3.141592653589793)
+      .def_readwrite("x", &ValvePlacement::x)
+      .def_readwrite("y", &ValvePlacement::y)
+      .def_readwrite("yaw", &ValvePlacement::yaw);
+
+  py::class_<ValveDynamics>(m, "ValveDynamics",
+                            "The valve stem's running friction [N m] and viscous damping [N m s/rad]; "
+                            "defaults are valve.xml's.")
+      .def(py::init([](double friction, double damping) {
+             return ValveDynamics{friction, damping};
+           }),
+           py::arg("friction") = 1.5, py::arg("damping") = 0.5)
+      .def_readwrite("friction", &ValveDynamics::friction)
+      .def_readwrite("damping", &ValveDynamics::damping);
+
+  py::class_<SceneSpec>(m, "SceneSpec", "A scene: the WMM, the door or the valve (not both), box obstacles.")
       .def(py::init<>())
       .def_static("door_opening", &SceneSpec::door_opening)
       .def_static("hand_guiding", &SceneSpec::hand_guiding)
+      .def_static("valve_turning", &SceneSpec::valve_turning)
       .def_readwrite("door", &SceneSpec::door)
       .def_readwrite("door_placement", &SceneSpec::door_placement)
       .def_readwrite("door_dynamics", &SceneSpec::door_dynamics)
+      .def_readwrite("valve", &SceneSpec::valve)
+      .def_readwrite("valve_placement", &SceneSpec::valve_placement)
+      .def_readwrite("valve_dynamics", &SceneSpec::valve_dynamics)
       .def_readwrite("obstacles", &SceneSpec::obstacles);
 
   m.def("compose_scene_xml", &compose_scene_xml, py::arg("spec"), "Top-level MJCF text of a scene.");
@@ -252,6 +277,11 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly("door_angle", &Simulation::door_angle)
       .def_property_readonly("lever_angle", &Simulation::lever_angle)
       .def_property_readonly("latched", &Simulation::latched)
+      .def_property_readonly("has_valve", &Simulation::has_valve)
+      .def_property_readonly("valve_angle", &Simulation::valve_angle,
+                             "rad, positive opens; 0 without a valve")
+      .def_property_readonly("has_grasp", &Simulation::has_grasp,
+                             "the scene has a grasp weld (door lever or valve rim)")
       .def_property_readonly("grasped", &Simulation::grasped)
       .def_property_readonly("grasp_distance", &Simulation::grasp_distance)
       .def_property_readonly("grasp_angle", &Simulation::grasp_angle)

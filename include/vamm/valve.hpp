@@ -23,11 +23,11 @@
 namespace vamm {
 
 // Defaults: the simulation's default valve (a 250 mm handwheel of a DN50 gate valve, hub 1.05 m above
-// the floor, 1 m ahead of a robot at the origin looking along +x).
+// the floor, 0.85 m ahead of a robot at the origin looking along +x).
 template <typename Scalar_>
 struct ValveParameters {
   using Scalar = Scalar_;
-  Vector3<Scalar> hub_position = Vector3<Scalar>(Scalar(1.0), Scalar(0), Scalar(1.05));
+  Vector3<Scalar> hub_position = Vector3<Scalar>(Scalar(0.85), Scalar(0), Scalar(1.05));
   Scalar yaw = Scalar(3.141592653589793);  // s = (cos yaw, sin yaw, 0), out of the valve
   Scalar rim_radius = Scalar(0.125);       // hub to the rim's centreline
   Scalar grasp_angle = Scalar(0);          // grasp point about s from the top of the wheel

@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "vamm/sim/physics.hpp"
+
 namespace vamm::sim {
 
 std::string default_models_dir() {
@@ -27,6 +29,13 @@ SceneSpec SceneSpec::hand_guiding() {
   return spec;
 }
 
+SceneSpec SceneSpec::valve_turning() {
+  SceneSpec spec;
+  spec.door = false;
+  spec.valve = true;
+  return spec;
+}
+
 namespace {
 
 std::string number(double value) {
@@ -47,7 +56,10 @@ std::string obstacle_geom(const BoxObstacle& box, std::size_t index) {
 std::string compose_scene_xml(const SceneSpec& spec) {
   std::string xml =
       "<mujoco model=\"vamm_scene\">\n  <include file=\"environment.xml\"/>\n  <include file=\"wmm.xml\"/>\n";
+  if (spec.door && spec.valve)
+    throw SimulationError("scene: door and valve are both set, but a scene holds one grasped mechanism");
   if (spec.door) xml += "  <include file=\"door.xml\"/>\n  <include file=\"grasp.xml\"/>\n";
+  if (spec.valve) xml += "  <include file=\"valve.xml\"/>\n  <include file=\"valve_grasp.xml\"/>\n";
   if (!spec.obstacles.empty()) {
     xml += "  <worldbody>\n";
     for (std::size_t i = 0; i < spec.obstacles.size(); ++i) xml += obstacle_geom(spec.obstacles[i], i);

@@ -141,7 +141,7 @@ std::string models_dir_of(const SimulationOptions& options) {
 
 Simulation::Simulation(const SceneSpec& scene, const SimulationOptions& options)
     : Simulation(Physics::from_xml(compose_scene_xml(scene), models_dir_of(options) + "/vamm_scene.xml"),
-                 options, scene.door ? &scene : nullptr) {}
+                 options, &scene) {}
 
 Simulation::Simulation(const std::string& mjcf_path, const SimulationOptions& options)
     : Simulation(Physics::from_file(mjcf_path), options, nullptr) {}
@@ -166,6 +166,10 @@ Simulation::Simulation(Physics physics, const SimulationOptions& options, const 
   if (scene != nullptr && has_door()) {
     place_door(scene->door_placement);
     set_door_dynamics(scene->door_dynamics);
+  }
+  if (scene != nullptr && has_valve()) {
+    place_valve(scene->valve_placement);
+    set_valve_dynamics(scene->valve_dynamics);
   }
 
   std::vector<int> arm_bodies;
@@ -216,17 +220,30 @@ void Simulation::bind_elements() {
     if (name != nullptr && std::strncmp(name, "obstacle", 8) == 0) obstacle_geoms_.push_back(g);
   }
 
+  bind_door();
+  const int valve = physics_.id(mjOBJ_JOINT, "valve_stem");
+  if (valve >= 0) valve_qpos_ = m->jnt_qposadr[valve];
+  // A door needs its grasp; a scene without the door may have another grasped body (the valve) or none.
+  if (has_door() || physics_.id(mjOBJ_EQUALITY, "grasp") >= 0) bind_grasp();
+}
+
+void Simulation::bind_door() {
+  const mjModel* m = physics_.model();
   const int hinge = physics_.id(mjOBJ_JOINT, "door_hinge");
   if (hinge < 0) return;
   door_hinge_dof_ = m->jnt_dofadr[hinge];
   door_hinge_qpos_ = m->jnt_qposadr[hinge];
   lever_qpos_ = m->jnt_qposadr[physics_.require_id(mjOBJ_JOINT, "lever_hinge")];
   latch_eq_ = physics_.require_id(mjOBJ_EQUALITY, "latch");
-  grasp_eq_ = physics_.require_id(mjOBJ_EQUALITY, "grasp");
-  grasp_site_ = physics_.require_id(mjOBJ_SITE, "grasp");
-  lever_body_ = physics_.require_id(mjOBJ_BODY, "lever");
   latch_release_ = numeric(physics_, "vamm_latch_release", 1)[0];
   latch_engage_ = numeric(physics_, "vamm_latch_engage", 1)[0];
+}
+
+void Simulation::bind_grasp() {
+  const mjModel* m = physics_.model();
+  grasp_eq_ = physics_.require_id(mjOBJ_EQUALITY, "grasp");
+  grasp_site_ = physics_.require_id(mjOBJ_SITE, "grasp");
+  grasped_body_ = m->eq_obj2id[grasp_eq_];
   const std::vector<double> tolerance = numeric(physics_, "vamm_grasp_tolerance", 4);
   grasp_tolerance_distance_ = tolerance[0];
   grasp_tolerance_rotation_ << tolerance[1], tolerance[2], tolerance[3];
@@ -251,16 +268,25 @@ void Simulation::read_geometry() {
   geometry_.tool_length = numeric(physics_, "vamm_tool_length", 1)[0];
 }
 
-void Simulation::place_door(const DoorPlacement& placement) {
-  mjModel* m = physics_.model();
-  const int frame = physics_.require_id(mjOBJ_BODY, "door_frame");
-  m->body_pos[3 * frame] = placement.x;
-  m->body_pos[3 * frame + 1] = placement.y;
+namespace {
+
+// A static frame body stood on the floor at (x, y), turned by yaw about the vertical.
+void stand_on_floor(Physics& physics, const char* frame_name, double x, double y, double yaw) {
+  mjModel* m = physics.model();
+  const int frame = physics.require_id(mjOBJ_BODY, frame_name);
+  m->body_pos[3 * frame] = x;
+  m->body_pos[3 * frame + 1] = y;
   m->body_pos[3 * frame + 2] = 0.0;
-  m->body_quat[4 * frame] = std::cos(placement.yaw / 2);
+  m->body_quat[4 * frame] = std::cos(yaw / 2);
   m->body_quat[4 * frame + 1] = 0.0;
   m->body_quat[4 * frame + 2] = 0.0;
-  m->body_quat[4 * frame + 3] = std::sin(placement.yaw / 2);
+  m->body_quat[4 * frame + 3] = std::sin(yaw / 2);
+}
+
+}  // namespace
+
+void Simulation::place_door(const DoorPlacement& placement) {
+  stand_on_floor(physics_, "door_frame", placement.x, placement.y, placement.yaw);
 }
 
 namespace {
@@ -299,6 +325,21 @@ void Simulation::set_door_dynamics(const DoorDynamics& dynamics) {
   m->dof_damping[hinge_dof] = door_parameter(dynamics.hinge_damping, "hinge_damping", source);
   m->dof_frictionloss[hinge_dof] = door_parameter(dynamics.hinge_friction, "hinge_friction", source);
   m->dof_damping[m->jnt_dofadr[lever]] = door_parameter(dynamics.lever_damping, "lever_damping", source);
+}
+
+void Simulation::place_valve(const ValvePlacement& placement) {
+  stand_on_floor(physics_, "valve_frame", placement.x, placement.y, placement.yaw);
+}
+
+void Simulation::set_valve_dynamics(const ValveDynamics& dynamics) {
+  mjModel* m = physics_.model();
+  const int dof = m->jnt_dofadr[physics_.require_id(mjOBJ_JOINT, "valve_stem")];
+  for (const auto& [value, name] : {std::pair{dynamics.friction, "friction"}, {dynamics.damping, "damping"}})
+    if (!std::isfinite(value) || value < 0.0)
+      throw SimulationError("'" + physics_.source() + "': valve_dynamics." + name + " = " +
+                            std::to_string(value) + " must be finite and >= 0");
+  m->dof_frictionloss[dof] = dynamics.friction;
+  m->dof_damping[dof] = dynamics.damping;
 }
 
 MecanumBase<double> Simulation::mecanum_base() const {
@@ -341,6 +382,8 @@ void Simulation::clear_history() {
   if (has_door()) {
     m->eq_active[latch_eq_] = 1;
     m->eq_data[mjNEQDATA * latch_eq_] = 0.0;
+  }
+  if (has_grasp()) {
     m->eq_active[grasp_eq_] = 0;
     scale_grip(1.0);
   }
@@ -421,7 +464,7 @@ void Simulation::step() {
 void Simulation::before_dynamics() {
   mjModel* m = physics_.model();
   mjData* d = physics_.data();
-  if (auto_grasp_ && has_door() && !grasped()) try_grasp();
+  if (auto_grasp_ && has_grasp() && !grasped()) try_grasp();
   if (grasped()) update_grip();
 
   Vector6 wrench = applied_wrench_;
@@ -688,10 +731,12 @@ double Simulation::lever_angle() const { return has_door() ? physics_.data()->qp
 
 bool Simulation::latched() const { return has_door() && physics_.model()->eq_active[latch_eq_] != 0; }
 
-bool Simulation::grasped() const { return has_door() && physics_.model()->eq_active[grasp_eq_] != 0; }
+double Simulation::valve_angle() const { return has_valve() ? physics_.data()->qpos[valve_qpos_] : 0.0; }
+
+bool Simulation::grasped() const { return has_grasp() && physics_.model()->eq_active[grasp_eq_] != 0; }
 
 double Simulation::grasp_distance() const {
-  if (!has_door()) return std::numeric_limits<double>::infinity();
+  if (!has_grasp()) return std::numeric_limits<double>::infinity();
   const mjData* d = physics_.data();
   return (Eigen::Map<const Vector3>(d->site_xpos + 3 * tool_site_) -
           Eigen::Map<const Vector3>(d->site_xpos + 3 * grasp_site_))
@@ -699,14 +744,14 @@ double Simulation::grasp_distance() const {
 }
 
 double Simulation::grasp_angle() const {
-  if (!has_door()) return std::numeric_limits<double>::infinity();
+  if (!has_grasp()) return std::numeric_limits<double>::infinity();
   const mjData* d = physics_.data();
   return quaternion_of(d->site_xmat + 9 * grasp_site_)
       .angularDistance(quaternion_of(d->site_xmat + 9 * tool_site_));
 }
 
 Vector3 Simulation::grasp_rotation() const {
-  if (!has_door()) return Vector3::Constant(std::numeric_limits<double>::infinity());
+  if (!has_grasp()) return Vector3::Constant(std::numeric_limits<double>::infinity());
   const mjData* d = physics_.data();
   const Eigen::Quaterniond grasp = quaternion_of(d->site_xmat + 9 * grasp_site_);
   const Eigen::AngleAxisd turn(grasp.conjugate() * quaternion_of(d->site_xmat + 9 * tool_site_));
@@ -714,20 +759,20 @@ Vector3 Simulation::grasp_rotation() const {
 }
 
 bool Simulation::try_grasp() {
-  if (!has_door()) return false;
+  if (!has_grasp()) return false;
   if (grasped()) return true;
   if (grasp_distance() > grasp_tolerance_distance_) return false;
   if ((grasp_rotation().cwiseAbs().array() > grasp_tolerance_rotation_.array()).any()) return false;
-  // Hold the relative pose found now (lever in the tool body's frame, MuJoCo's weld relpose), with the
-  // anchor at the lever's origin: the constraint starts satisfied, so no force jumps in.
+  // Hold the relative pose found now (the grasped body in the tool body's frame, MuJoCo's weld relpose),
+  // with the anchor at that body's origin: the constraint starts satisfied, so no force jumps in.
   mjModel* m = physics_.model();
   const mjData* d = physics_.data();
   const Eigen::Matrix3d tool_rotation = matrix(d->xmat + 9 * tool_body_);
   const Vector3 relative_position =
-      tool_rotation.transpose() * (Eigen::Map<const Vector3>(d->xpos + 3 * lever_body_) -
+      tool_rotation.transpose() * (Eigen::Map<const Vector3>(d->xpos + 3 * grasped_body_) -
                                    Eigen::Map<const Vector3>(d->xpos + 3 * tool_body_));
   const Eigen::Quaterniond relative_orientation =
-      quaternion_of(d->xmat + 9 * tool_body_).conjugate() * quaternion_of(d->xmat + 9 * lever_body_);
+      quaternion_of(d->xmat + 9 * tool_body_).conjugate() * quaternion_of(d->xmat + 9 * grasped_body_);
   double* data = m->eq_data + mjNEQDATA * grasp_eq_;
   data[0] = data[1] = data[2] = 0.0;
   data[3] = relative_position.x();

@@ -26,7 +26,7 @@ Parameters tilted_valve() {
 TEST_CASE("valve: the default grasp is the top of the wheel, held with the gripper's x toward the hub",
           "[valve]") {
   const Valve valve;
-  const Vec3 hub(1.0, 0.0, 1.05);
+  const Vec3 hub(0.85, 0.0, 1.05);
   CHECK(valve.stem_axis().isApprox(Vec3(-1, 0, 0), 1e-12));
   CHECK(valve.grasp_position(0.0).isApprox(hub + Vec3(0, 0, 0.125), 1e-12));
   const Eigen::Matrix3d gripper = valve.grasp_orientation(0.0).toRotationMatrix();

@@ -1,3 +1,7 @@
+// The reference's cycle must not touch the heap: Eigen's runtime check is an eigen_assert, so assertions
+// stay on here (a forbidden allocation aborts the executable, failing the test).
+#undef NDEBUG
+#define EIGEN_RUNTIME_NO_MALLOC
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -39,7 +43,7 @@ TEST_CASE("valve trajectory: the insertion runs along the stem onto the rim, fro
   Pose pose;
   Twist twist;
   REQUIRE(insertion(0.0, pose, twist) == vamm::Status::Ok);
-  CHECK(pose.position.isApprox(Vec3(0.9, 0.0, 1.175), 1e-12));  // 0.1 m out along s = -x, toward the robot
+  CHECK(pose.position.isApprox(Vec3(0.75, 0.0, 1.175), 1e-12));  // 0.1 m out along s = -x, toward the robot
   CHECK(twist.norm() == Approx(0.0).margin(1e-15));
   REQUIRE(insertion(2.0, pose, twist) == vamm::Status::Ok);
   CHECK(pose.position.isApprox(trajectory.grasp_pose().position, 1e-12));
@@ -71,8 +75,8 @@ TEST_CASE("valve trajectory: the turn carries the grasp frame about the stem by 
   CHECK(twist.norm() == Approx(0.0).margin(1e-15));
   // The end: the start turned by -2 rad about the stem line, and the angle read back from the frame.
   const Eigen::AngleAxisd closing(-2.0, v.stem_axis());
-  CHECK(pose.position.isApprox(v.hub_position() + closing * (trajectory.grasp_pose().position - v.hub_position()),
-                               1e-12));
+  const Vec3 start_from_hub = trajectory.grasp_pose().position - v.hub_position();
+  CHECK(pose.position.isApprox(v.hub_position() + closing * start_from_hub, 1e-12));
   CHECK(v.valve_angle_held(pose.orientation) == Approx(-2.0));
   for (double t = 0.2; t < 5.0; t += 0.4) {
     REQUIRE(turn(t, pose, twist) == vamm::Status::Ok);
@@ -103,4 +107,20 @@ TEST_CASE("valve trajectory: bad parameters throw naming them; a non-finite time
   twist.setOnes();
   CHECK(trajectory.insertion(INFINITY, pose, twist) == vamm::Status::NonFiniteInput);
   CHECK(twist.isZero());
+}
+
+TEST_CASE("valve trajectory: insertion and turn are heap-free", "[valve_trajectory]") {
+  const Trajectory trajectory{vamm::Valve<double>()};
+  Pose pose;
+  Twist twist;
+  bool all_ok = true;
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k <= 8000; ++k) {
+    const double t = 0.001 * k;
+    all_ok &= trajectory.insertion(t, pose, twist) == vamm::Status::Ok;
+    all_ok &= trajectory.turn(t - 2.0, pose, twist) == vamm::Status::Ok;
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(all_ok);
+  CHECK(trajectory.valve().valve_angle_held(pose.orientation) == Approx(trajectory.parameters().turn_angle));
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "grasp_configuration.hpp"
 #include "vamm/sim/simulation.hpp"
 
 namespace {
@@ -35,38 +36,11 @@ int dof_of(const Simulation& sim, const char* joint) {
   return m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, joint)];
 }
 
-// Arm configuration that puts the tool frame on the lever's grasp frame, by Newton steps on the
-// tool-site Jacobian with the base parked in front of the door.
-// Arm configuration (base at a fixed place before the handle) whose tool frame is the lever's grasp frame
+// Arm configuration, with the base parked before the handle, whose tool frame is the lever's grasp frame
 // turned by `turn` (a rotation vector in the grasp frame's axes) about the grasp point.
 vamm::sim::Coordinates grasp_configuration(Simulation& sim,
                                            const Eigen::Vector3d& turn = Eigen::Vector3d::Zero()) {
-  vamm::sim::Coordinates q = Simulation::paper_q0();
-  q(0) = 1.38;
-  q(1) = 0.025;
-  for (int iteration = 0; iteration < 50; ++iteration) {
-    sim.reset(q);
-    const mjData* d = sim.physics().data();
-    const int site = mj_name2id(sim.physics().model(), mjOBJ_SITE, "grasp");
-    const Eigen::Vector3d target = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
-    const Eigen::Matrix3d grasp_rotation =
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
-    const Eigen::Matrix3d target_rotation =
-        grasp_rotation * (turn.norm() > 0.0
-                              ? Eigen::AngleAxisd(turn.norm(), turn.normalized()).toRotationMatrix()
-                              : Eigen::Matrix3d::Identity());
-    const vamm::Pose<double> tool = sim.tool_pose();
-    Vector6 error;
-    error.head<3>() = target - tool.position;
-    const Eigen::AngleAxisd rotation(target_rotation * tool.orientation.toRotationMatrix().transpose());
-    error.tail<3>() = rotation.angle() * rotation.axis();
-    if (error.norm() < 1e-12) break;
-    const vamm::sim::ArmVector step =
-        sim.arm_jacobian().jacobiSvd(Eigen::ComputeFullU | Eigen::ComputeFullV).solve(error);
-    q.tail<7>() += step;
-  }
-  sim.reset(q);
-  return q;
+  return vamm::sim::testing::grasp_configuration(sim, Eigen::Vector2d(1.38, 0.025), turn);
 }
 
 void hold(Simulation& sim, const vamm::sim::ArmVector& target) {

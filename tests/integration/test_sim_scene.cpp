@@ -26,7 +26,7 @@ vamm::sim::SimulationOptions options() {
 TEST_CASE("every scene and model file loads in MuJoCo 2.2.2") {
   REQUIRE(mj_version() == 222);
   for (const char* file :
-       {"environment.xml", "wmm.xml", "door.xml", "scene_door.xml", "scene_hand_guiding.xml"}) {
+       {"environment.xml", "wmm.xml", "door.xml", "valve.xml", "scene_door.xml", "scene_hand_guiding.xml"}) {
     INFO(file);
     const vamm::sim::Physics physics = vamm::sim::Physics::from_file(kModels + "/" + file);
     CHECK(physics.model()->opt.timestep > 0);

@@ -1,9 +1,9 @@
-"""MuJoCo 2.2 simulation of the mecanum WMM with the Kinova Gen3, the default door and box obstacles.
+"""MuJoCo 2.2 simulation of the mecanum WMM with the Kinova Gen3, the default door or valve and box obstacles.
 
 Script a scene step by step::
 
     import vamm.sim
-    sim = vamm.sim.load("door")                 # or "hand_guiding", or a path to an MJCF file
+    sim = vamm.sim.load("door")                 # or "hand_guiding", "valve", or a path to an MJCF file
     sim.command(v)                              # v = [4 wheel speeds; 7 arm joint velocities]
     sim.step()                                  # one control period (1 ms)
     sim.q, sim.tool_pose, sim.measurement.estimated_wrench, sim.door_angle
@@ -44,7 +44,7 @@ def models_dir() -> str:
 
 
 def load(scene="door", options=None, **option_fields) -> Simulation:
-    """A Simulation of a named scene ("door", "hand_guiding"), a SceneSpec, or an MJCF file path.
+    """A Simulation of a named scene ("door", "hand_guiding", "valve"), a SceneSpec, or an MJCF file path.
 
     ``options`` is a SimulationOptions (default: the stated model errors and sensor noise); keyword
     arguments set its fields, e.g. ``load("door", seed=3)``. ``options="ideal"`` selects
@@ -62,12 +62,13 @@ def load(scene="door", options=None, **option_fields) -> Simulation:
         options.models_dir = models_dir()
     if isinstance(scene, SceneSpec):
         return Simulation(scene, options)
-    named = {"door": SceneSpec.door_opening, "hand_guiding": SceneSpec.hand_guiding}
+    named = {"door": SceneSpec.door_opening, "hand_guiding": SceneSpec.hand_guiding,
+             "valve": SceneSpec.valve_turning}
     if scene in named:
         return Simulation(named[scene](), options)
     path = pathlib.Path(scene)
     if not path.is_file():
-        raise ValueError(f"unknown scene {scene!r}: use 'door', 'hand_guiding', a SceneSpec or an MJCF file")
+        raise ValueError(f"unknown scene {scene!r}: use 'door', 'hand_guiding', 'valve', a SceneSpec or an MJCF file")
     return Simulation(str(path), options)
 
 

@@ -1,7 +1,8 @@
 #pragma once
-// Scenes composed from the model files in sim/models: the WMM, optionally the default door, and box
-// obstacles on the ground placed by parameters. compose_scene_xml() writes the top-level MJCF that
-// includes the model files; Simulation loads it, then places the door and sets its dynamics.
+// Scenes composed from the model files in sim/models: the WMM, optionally the default door or the default
+// valve, and box obstacles on the ground placed by parameters. compose_scene_xml() writes the top-level
+// MJCF that includes the model files; Simulation loads it, then places the door or the valve and sets its
+// dynamics.
 #include <string>
 #include <vector>
 
@@ -51,20 +52,43 @@ struct DoorDynamics {
   }
 };
 
+// Where the valve stands: the floor point below its hub, and the yaw of its stem axis out of the valve
+// (valve.xml explains its axes). The default faces a robot at the origin looking along +x.
+struct ValvePlacement {
+  double x = 0.85;
+  double y = 0.0;
+  double yaw = 3.141592653589793;
+};
+
+// The valve's resistance, set on the loaded model: the stem's dry friction (running torque) and viscous
+// damping. The defaults are valve.xml's, a DN50 gate valve off its seat (the file gives their reasons; a
+// test holds the two equal).
+struct ValveDynamics {
+  double friction = 1.5;  // N m
+  double damping = 0.5;   // N m s/rad
+};
+
+// A scene holds the door or the valve, not both: each brings its own grasp (the "grasp" weld and site).
 struct SceneSpec {
   bool door = true;
   DoorPlacement door_placement;
   DoorDynamics door_dynamics;
+  bool valve = false;
+  ValvePlacement valve_placement;
+  ValveDynamics valve_dynamics;
   std::vector<BoxObstacle> obstacles;
 
   // The door-opening scene of scene_door.xml: door ahead, one box on the straight path to it.
   static SceneSpec door_opening();
   // The hand-guiding scene of scene_hand_guiding.xml: the WMM alone.
   static SceneSpec hand_guiding();
+  // The valve-turning scene: the default valve ahead, no door, no obstacles.
+  static SceneSpec valve_turning();
 };
 
 // The top-level MJCF text of a scene; its <include> files are resolved next to the file it is loaded as
-// (Physics::from_xml with a path inside the models directory).
+// (Physics::from_xml with a path inside the models directory). Throws SimulationError for a spec with
+// both the door and the valve.
 std::string compose_scene_xml(const SceneSpec& spec);
 
 }  // namespace vamm::sim

@@ -6,7 +6,8 @@
 //   Measurements: joint torques as the robot reads them (its own imperfect model, sensor noise, bias,
 //   delay), the wrench estimated from them (vamm::WrenchEstimator), and the ground truth of a wrist
 //   force/torque site sensor, all in the DESIGN.md convention: f_ext on the robot, tool point, world axes.
-//   Environment: door and lever angles, the latch, the grasp weld, a simulated operator, obstacle clearance.
+//   Environment: door and lever angles, the latch, the valve angle, the grasp weld (door lever or valve
+//   rim), a simulated operator, obstacle clearance.
 // Generalized coordinates follow DESIGN.md: q = [x, y, theta, q_1 .. q_7].
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -133,14 +134,14 @@ class Simulation {
 
   explicit Simulation(const SceneSpec& scene = SceneSpec::door_opening(),
                       const SimulationOptions& options = SimulationOptions());
-  // Any MJCF file with the WMM's named elements (the door is optional).
+  // Any MJCF file with the WMM's named elements (the door, the valve and the grasp are optional).
   Simulation(const std::string& mjcf_path, const SimulationOptions& options = SimulationOptions());
   ~Simulation();
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
 
-  // Back to q (default q0) at rest, door closed and latched, grasp open, operator and applied wrench
-  // removed, measurement history cleared. The trial's random draws (model errors, biases) stay.
+  // Back to q (default q0) at rest, door closed and latched, valve at 0, grasp open, operator and applied
+  // wrench removed, measurement history cleared. The trial's random draws (model errors, biases) stay.
   void reset();
   void reset(const Coordinates& q);
   void reset_keyframe(const std::string& name);
@@ -227,11 +228,17 @@ class Simulation {
   double door_angle() const;
   double lever_angle() const;
   bool latched() const;
-  // Position (m) and angle (rad) of the tool frame from the lever's grasp frame.
+  bool has_valve() const noexcept { return valve_qpos_ >= 0; }
+  double valve_angle() const;  // rad, positive opens (valve.xml); 0 without a valve
+  // Whether the scene has a grasp: the "grasp" weld from the tool to the body it holds (the door's lever
+  // or the valve's wheel) and that body's "grasp" site. Without one the grasp queries below answer
+  // infinity, try_grasp() false.
+  bool has_grasp() const noexcept { return grasp_eq_ >= 0; }
+  // Position (m) and angle (rad) of the tool frame from the grasp frame (on the lever or the rim).
   double grasp_distance() const;
   double grasp_angle() const;
   // The tool frame's turn from the grasp frame as a rotation vector (rad) in the grasp frame's axes:
-  // x the fingers' closing axis, y the bar's axis, z the approach axis into the door.
+  // x the fingers' closing axis, y the bar's (or the rim's) axis, z the approach axis into the door or valve.
   Vector3 grasp_rotation() const;
   // Engage the grasp weld if the tool is within the scene's vamm_grasp_tolerance of the grasp frame
   // (a distance, then a bound on each component of grasp_rotation()); returns whether it did.
@@ -272,9 +279,13 @@ class Simulation {
 
   Simulation(Physics physics, const SimulationOptions& options, const SceneSpec* scene);
   void bind_elements();
+  void bind_door();
+  void bind_grasp();
   void read_geometry();
   void place_door(const DoorPlacement& placement);
   void set_door_dynamics(const DoorDynamics& dynamics);
+  void place_valve(const ValvePlacement& placement);
+  void set_valve_dynamics(const ValveDynamics& dynamics);
   void clear_history();
   void before_dynamics();
   void update_grip();
@@ -334,7 +345,8 @@ class Simulation {
   int latch_eq_ = -1;
   int grasp_eq_ = -1;
   int grasp_site_ = -1;
-  int lever_body_ = -1;
+  int grasped_body_ = -1;  // the weld's second body: the lever or the valve wheel
+  int valve_qpos_ = -1;
   double latch_release_ = 0.0;
   double latch_engage_ = 0.0;
   double grasp_tolerance_distance_ = 0.0;
