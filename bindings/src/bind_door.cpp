@@ -127,19 +127,9 @@ void bind_trajectory(py::module_& m) {
       .def(py::init<const Door<double>&, const P&>(), py::arg("door"), py::arg("parameters") = P())
       .def_property_readonly("door", &T::door)
       .def_property_readonly("parameters", &T::parameters)
-      .def("grasp_pose",
-           [](const T& t) { return pose_twist(Status::Ok, t.grasp_pose(), Twist<double>::Zero()); })
-      .def("pregrasp_pose",
-           [](const T& t) { return pose_twist(Status::Ok, t.pregrasp_pose(), Twist<double>::Zero()); })
-      .def(
-          "insertion",
-          [](const T& t, double elapsed) {
-            Pose<double> pose;
-            Twist<double> twist;
-            const Status s = t.insertion(elapsed, pose, twist);
-            return pose_twist(s, pose, twist);
-          },
-          py::arg("elapsed"))
+      .def("grasp_pose", fixed_pose<T>(&T::grasp_pose))
+      .def("pregrasp_pose", fixed_pose<T>(&T::pregrasp_pose))
+      .def("insertion", planned_pose<T>(&T::insertion), py::arg("elapsed"))
       .def(
           "door_arc",
           [](const T& t, double press_elapsed, double swing_elapsed) {

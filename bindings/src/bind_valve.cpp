@@ -74,28 +74,10 @@ void bind_valve_trajectory(py::module_& m) {
       .def(py::init<const Valve<double>&, const P&>(), py::arg("valve"), py::arg("parameters") = P())
       .def_property_readonly("valve", &T::valve)
       .def_property_readonly("parameters", &T::parameters)
-      .def("grasp_pose",
-           [](const T& t) { return pose_twist(Status::Ok, t.grasp_pose(), Twist<double>::Zero()); })
-      .def("pregrasp_pose",
-           [](const T& t) { return pose_twist(Status::Ok, t.pregrasp_pose(), Twist<double>::Zero()); })
-      .def(
-          "insertion",
-          [](const T& t, double elapsed) {
-            Pose<double> pose;
-            Twist<double> twist;
-            const Status s = t.insertion(elapsed, pose, twist);
-            return pose_twist(s, pose, twist);
-          },
-          py::arg("elapsed"))
-      .def(
-          "turn",
-          [](const T& t, double elapsed) {
-            Pose<double> pose;
-            Twist<double> twist;
-            const Status s = t.turn(elapsed, pose, twist);
-            return pose_twist(s, pose, twist);
-          },
-          py::arg("turn_elapsed"))
+      .def("grasp_pose", fixed_pose<T>(&T::grasp_pose))
+      .def("pregrasp_pose", fixed_pose<T>(&T::pregrasp_pose))
+      .def("insertion", planned_pose<T>(&T::insertion), py::arg("elapsed"))
+      .def("turn", planned_pose<T>(&T::turn), py::arg("turn_elapsed"))
       .def(
           "turn_profile",
           [](const T& t, double elapsed) {

@@ -31,4 +31,24 @@ inline PoseTwist pose_twist(Status status, const Pose<double>& pose, const Twist
   return {pose.position, to_wxyz(pose.orientation), twist};
 }
 
+// A planner's fixed pose (e.g. DoorTrajectory::grasp_pose) as Python's (position, wxyz, zero twist).
+template <typename Planner_, typename Method_>
+auto fixed_pose(Method_ method) {
+  return [method](const Planner_& planner) {
+    return pose_twist(Status::Ok, (planner.*method)(), Twist<double>::Zero());
+  };
+}
+
+// A planner's method elapsed -> (pose, twist) -> Status, e.g. DoorTrajectory::insertion, as Python's
+// planner.method(elapsed) -> (position, wxyz, twist).
+template <typename Planner_, typename Method_>
+auto planned_pose(Method_ method) {
+  return [method](const Planner_& planner, double elapsed) {
+    Pose<double> pose;
+    Twist<double> twist;
+    const Status status = (planner.*method)(elapsed, pose, twist);
+    return pose_twist(status, pose, twist);
+  };
+}
+
 }  // namespace vamm::python

@@ -86,12 +86,14 @@ class DoorTrajectory {
 
   // The lever angle phi and its rate, press_elapsed from the start of the press (0 -> throw).
   detail::MinimumJerk<Scalar> lever_profile(Scalar press_elapsed) const noexcept {
-    return scaled(detail::minimum_jerk(press_elapsed, parameters_.press_duration), door_.lever_throw());
+    return detail::scaled(detail::minimum_jerk(press_elapsed, parameters_.press_duration),
+                          door_.lever_throw());
   }
 
   // The door angle theta and its rate, swing_elapsed from the start of the swing (0 -> swing_angle).
   detail::MinimumJerk<Scalar> door_profile(Scalar swing_elapsed) const noexcept {
-    return scaled(detail::minimum_jerk(swing_elapsed, parameters_.swing_duration), parameters_.swing_angle);
+    return detail::scaled(detail::minimum_jerk(swing_elapsed, parameters_.swing_duration),
+                          parameters_.swing_angle);
   }
 
   // The grasp frame carried by the lever and the panel: the press arc about the lever axis while
@@ -126,13 +128,6 @@ class DoorTrajectory {
   static Status fail(Twist<Scalar>& twist, Status status) noexcept {
     twist.setZero();
     return status;
-  }
-
-  static detail::MinimumJerk<Scalar> scaled(detail::MinimumJerk<Scalar> m, Scalar amplitude) noexcept {
-    m.progress *= amplitude;
-    m.rate *= amplitude;
-    m.acceleration *= amplitude;
-    return m;
   }
 
   Door<Scalar> door_;

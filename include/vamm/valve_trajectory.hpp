@@ -79,11 +79,8 @@ class ValveTrajectory {
 
   // The valve angle and its rate, turn_elapsed from the start of the turn (0 -> turn_angle).
   detail::MinimumJerk<Scalar> turn_profile(Scalar turn_elapsed) const noexcept {
-    detail::MinimumJerk<Scalar> m = detail::minimum_jerk(turn_elapsed, parameters_.turn_duration);
-    m.progress *= parameters_.turn_angle;
-    m.rate *= parameters_.turn_angle;
-    m.acceleration *= parameters_.turn_angle;
-    return m;
+    return detail::scaled(detail::minimum_jerk(turn_elapsed, parameters_.turn_duration),
+                          parameters_.turn_angle);
   }
 
   // The gripper frame carried by the rim about the stem, turn_elapsed from the start of the turn.

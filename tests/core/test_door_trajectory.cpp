@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "pose_finite_difference.hpp"
 #include "vamm/door_trajectory.hpp"
 
 namespace {
@@ -23,18 +24,7 @@ double rotation_angle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) 
   return vamm::quat_log(vamm::error_quaternion(a, b)).norm();
 }
 
-// The twist of a sampled pose by central differences: v = dp/dt, omega from q(t+h) (x) q(t-h)^-1.
-template <typename Sampler>
-Twist finite_difference(const Sampler& sample, double t, double h = 1e-6) {
-  Pose ahead, behind;
-  Twist unused;
-  sample(t + h, ahead, unused);
-  sample(t - h, behind, unused);
-  Twist twist;
-  twist.head<3>() = (ahead.position - behind.position) / (2 * h);
-  twist.tail<3>() = vamm::quat_log(vamm::error_quaternion(ahead.orientation, behind.orientation)) / (2 * h);
-  return twist;
-}
+using vamm::testing::finite_difference;
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "pose_finite_difference.hpp"
 #include "vamm/valve_trajectory.hpp"
 
 namespace {
@@ -15,18 +16,7 @@ using Pose = vamm::Pose<double>;
 using Twist = vamm::Twist<double>;
 using Trajectory = vamm::ValveTrajectory<double>;
 
-// The twist of a sampled pose by central differences: v = dp/dt, omega from q(t+h) (x) q(t-h)^-1.
-template <typename Sampler>
-Twist finite_difference(const Sampler& sample, double t, double h = 1e-6) {
-  Pose ahead, behind;
-  Twist unused;
-  sample(t + h, ahead, unused);
-  sample(t - h, behind, unused);
-  Twist twist;
-  twist.head<3>() = (ahead.position - behind.position) / (2 * h);
-  twist.tail<3>() = vamm::quat_log(vamm::error_quaternion(ahead.orientation, behind.orientation)) / (2 * h);
-  return twist;
-}
+using vamm::testing::finite_difference;
 
 double rotation_angle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return vamm::quat_log(vamm::error_quaternion(a, b)).norm();

@@ -10,16 +10,8 @@ import numpy as np
 import pytest
 
 import vamm
+from rotations import rotation_matrix
 import vamm.sim as vs
-
-
-def rotation_matrix(wxyz):
-    w, x, y, z = wxyz
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
 
 
 def about(axis, angle):

@@ -41,6 +41,16 @@ MinimumJerk<Scalar_> minimum_jerk(Scalar_ elapsed, Scalar_ duration) noexcept {
   return m;
 }
 
+// The profile of a move of `amplitude` (an angle, a length) instead of 0 -> 1: progress, rate and
+// acceleration scaled by it.
+template <typename Scalar_>
+MinimumJerk<Scalar_> scaled(MinimumJerk<Scalar_> m, Scalar_ amplitude) noexcept {
+  m.progress *= amplitude;
+  m.rate *= amplitude;
+  m.acceleration *= amplitude;
+  return m;
+}
+
 // The shortest duration over which a minimum-jerk move of the given length keeps within both bounds:
 // peak speed 1.875 L / T, peak acceleration 5.774 L / T^2.
 template <typename Scalar_>
