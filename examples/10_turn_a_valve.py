@@ -71,7 +71,7 @@ def run(law):
     controller.reset(*start)
     base_reference = np.asarray(q[:2]).copy()
     sim.set_auto_grasp(True)
-    tare = common.JointTorqueTare((0.3, 0.8))
+    tare = common.JointTorqueTare(config["hand_guiding"]["tare_window_s"])  # at rest, as the experiments tare
     turn_start = REST + APPROACH + parameters.insert_duration + SETTLE
     end = turn_start + parameters.turn_duration + HOLD
     dt = sim.control_period
@@ -99,7 +99,8 @@ def run(law):
 def main():
     runs = {"position control": run(None), "fixed admittance": run(vamm.paper_nominal_gains()),
             "variable admittance": run(vamm.paper_variable_parameters())}
-    print(f"valve turned {np.degrees(TURN):.0f} deg open, planned on a rim radius {1e3 * RADIUS_ERROR:.0f} mm too large")
+    print(f"valve turned {np.degrees(TURN):.0f} deg open, planned on a rim radius "
+          f"{1e3 * RADIUS_ERROR:.0f} mm too large")
     print(f"{'run':20s} {'valve/deg':>10s} {'held':>5s} {'peak force/N':>13s} {'peak torque/N m':>16s} "
           f"{'plan gap/mm':>12s}")
     for name, r in runs.items():

@@ -283,19 +283,17 @@ void stand_on_floor(Physics& physics, const char* frame_name, double x, double y
   m->body_quat[4 * frame + 3] = std::sin(yaw / 2);
 }
 
-}  // namespace
-
-void Simulation::place_door(const DoorPlacement& placement) {
-  stand_on_floor(physics_, "door_frame", placement.x, placement.y, placement.yaw);
-}
-
-namespace {
-
-double door_parameter(double value, const std::string& name, const std::string& source) {
+// A resistance of the scene's mechanism (a damping, a friction, a spring's preload or rate), `field`
+// naming it in the error.
+double resistance(double value, const std::string& field, const std::string& source) {
   if (!std::isfinite(value) || value < 0.0)
-    throw SimulationError("'" + source + "': door_dynamics." + name + " = " + std::to_string(value) +
+    throw SimulationError("'" + source + "': " + field + " = " + std::to_string(value) +
                           " must be finite and >= 0");
   return value;
+}
+
+double door_parameter(double value, const std::string& name, const std::string& source) {
+  return resistance(value, "door_dynamics." + name, source);
 }
 
 // A joint spring of MuJoCo from a preload at the joint's zero and a rate: stiffness `rate` about the
@@ -313,6 +311,10 @@ void set_spring(mjModel* m, int joint, double preload, double rate, const std::s
 }
 
 }  // namespace
+
+void Simulation::place_door(const DoorPlacement& placement) {
+  stand_on_floor(physics_, "door_frame", placement.x, placement.y, placement.yaw);
+}
 
 void Simulation::set_door_dynamics(const DoorDynamics& dynamics) {
   mjModel* m = physics_.model();
@@ -334,12 +336,8 @@ void Simulation::place_valve(const ValvePlacement& placement) {
 void Simulation::set_valve_dynamics(const ValveDynamics& dynamics) {
   mjModel* m = physics_.model();
   const int dof = m->jnt_dofadr[physics_.require_id(mjOBJ_JOINT, "valve_stem")];
-  for (const auto& [value, name] : {std::pair{dynamics.friction, "friction"}, {dynamics.damping, "damping"}})
-    if (!std::isfinite(value) || value < 0.0)
-      throw SimulationError("'" + physics_.source() + "': valve_dynamics." + name + " = " +
-                            std::to_string(value) + " must be finite and >= 0");
-  m->dof_frictionloss[dof] = dynamics.friction;
-  m->dof_damping[dof] = dynamics.damping;
+  m->dof_frictionloss[dof] = resistance(dynamics.friction, "valve_dynamics.friction", physics_.source());
+  m->dof_damping[dof] = resistance(dynamics.damping, "valve_dynamics.damping", physics_.source());
 }
 
 MecanumBase<double> Simulation::mecanum_base() const {
