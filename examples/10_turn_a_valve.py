@@ -12,8 +12,13 @@ The controller reads the joint-torque wrench estimate, tared at rest (as every e
 Prints the valve angle reached, the largest force and torque on the grasp (the simulator's ground
 truth) while the wheel turns, and the largest gap between the planned and the held grasp point; exits
 non-zero unless both admittance runs turn the valve at least 80 deg and the variable law's peak force
-is below that of position control."""
+is below that of position control.
 
+`--snapshots PATH` also renders the variable law's run at six instants into a PNG strip (offscreen, on
+the CPU): examples/media/valve_turn_snapshots.png is `python examples/10_turn_a_valve.py --snapshots
+examples/media/valve_turn_snapshots.png`."""
+
+import argparse
 import sys
 
 import numpy as np
@@ -50,8 +55,17 @@ def reference(trajectory, start, t):
     return trajectory.turn(t - turn_start)
 
 
-def run(law):
-    """One run: law is None (position control) or the admittance parameters; returns its metrics."""
+def snapshot_instants(parameters):
+    """Six labelled instants: rest, pre-grasp, grasp, a third and two thirds of the turn, its end."""
+    turn_start = REST + APPROACH + parameters.insert_duration + SETTLE
+    turn = parameters.turn_duration
+    return {0.0: "q0", REST + APPROACH: "pre-grasp", turn_start: "grasped", turn_start + turn / 3: "turn 1/3",
+            turn_start + 2 * turn / 3: "turn 2/3", turn_start + turn: "turned"}
+
+
+def run(law, snapshots=None):
+    """One run: law is None (position control) or the admittance parameters; returns its metrics, and
+    with `snapshots` a list, appends (label, image) at the snapshot instants."""
     config = common.load_config()
     sim = vamm.sim.load("valve", seed=1)
     sim.reset(vamm.sim.Simulation.paper_q0())
@@ -75,9 +89,19 @@ def run(law):
     turn_start = REST + APPROACH + parameters.insert_duration + SETTLE
     end = turn_start + parameters.turn_duration + HOLD
     dt = sim.control_period
+    instants = {int(round(t / dt)): label for t, label in snapshot_instants(parameters).items()}
+    renderer = camera = None
+    if snapshots is not None:
+        from vamm import render
+
+        renderer = render.Renderer(sim, width=320, height=320)
+        camera = render.Camera(lookat=[0.7, 0.0, 1.0], distance=1.3, azimuth=40, elevation=-15)
     peak_force = peak_torque = planned_gap = 0.0
     for k in range(int(round(end / dt))):
         t = k * dt
+        if renderer is not None and k in instants:
+            renderer.set_state(sim)
+            snapshots.append((instants[k], renderer.render(camera)))
         m = sim.measurement
         estimate = np.asarray(m.estimated_wrench) if tare.done and law is not None else np.zeros(6)
         tare.update(sim, m, t)
@@ -97,8 +121,18 @@ def run(law):
 
 
 def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--snapshots", metavar="PATH", help="PNG strip of the variable law's run")
+    args = parser.parse_args()
+    snapshots = [] if args.snapshots else None
     runs = {"position control": run(None), "fixed admittance": run(vamm.paper_nominal_gains()),
-            "variable admittance": run(vamm.paper_variable_parameters())}
+            "variable admittance": run(vamm.paper_variable_parameters(), snapshots)}
+    if snapshots:
+        from vamm.experiments import video
+
+        labels, frames = zip(*snapshots)
+        video.write_strip(list(frames), list(labels), args.snapshots,
+                          title="Turning the valve 90 deg under the variable admittance")
     print(f"valve turned {np.degrees(TURN):.0f} deg open, planned on a rim radius "
           f"{1e3 * RADIUS_ERROR:.0f} mm too large")
     print(f"{'run':20s} {'valve/deg':>10s} {'held':>5s} {'peak force/N':>13s} {'peak torque/N m':>16s} "
