@@ -41,26 +41,29 @@ def estimated_valve():
     return vamm.Valve(estimate)
 
 
+def turn_start(parameters):
+    """When the turn begins: after the rest, the approach, the insertion and the grip's settling."""
+    return REST + APPROACH + parameters.insert_duration + SETTLE
+
+
 def reference(trajectory, start, t):
     """EE reference (position, wxyz, twist) at time t: rest, approach, insertion, grip, turn, hold."""
-    insert = trajectory.parameters.insert_duration
     pregrasp = trajectory.pregrasp_pose()
     if t < REST:
         return start[0], start[1], np.zeros(6)
     if t < REST + APPROACH:
         return vamm.minimum_jerk_pose(start[0], start[1], pregrasp[0], pregrasp[1], t - REST, APPROACH)
-    turn_start = REST + APPROACH + insert + SETTLE
-    if t < turn_start:
+    turning = turn_start(trajectory.parameters)
+    if t < turning:
         return trajectory.insertion(t - REST - APPROACH)
-    return trajectory.turn(t - turn_start)
+    return trajectory.turn(t - turning)
 
 
 def snapshot_instants(parameters):
     """Six labelled instants: rest, pre-grasp, grasp, a third and two thirds of the turn, its end."""
-    turn_start = REST + APPROACH + parameters.insert_duration + SETTLE
-    turn = parameters.turn_duration
-    return {0.0: "q0", REST + APPROACH: "pre-grasp", turn_start: "grasped", turn_start + turn / 3: "turn 1/3",
-            turn_start + 2 * turn / 3: "turn 2/3", turn_start + turn: "turned"}
+    start, turn = turn_start(parameters), parameters.turn_duration
+    return {0.0: "q0", REST + APPROACH: "pre-grasp", start: "grasped", start + turn / 3: "turn 1/3",
+            start + 2 * turn / 3: "turn 2/3", start + turn: "turned"}
 
 
 def run(law, snapshots=None):
@@ -86,8 +89,8 @@ def run(law, snapshots=None):
     base_reference = np.asarray(q[:2]).copy()
     sim.set_auto_grasp(True)
     tare = common.JointTorqueTare(config["hand_guiding"]["tare_window_s"])  # at rest, as the experiments tare
-    turn_start = REST + APPROACH + parameters.insert_duration + SETTLE
-    end = turn_start + parameters.turn_duration + HOLD
+    turning = turn_start(parameters)
+    end = turning + parameters.turn_duration + HOLD
     dt = sim.control_period
     instants = {int(round(t / dt)): label for t, label in snapshot_instants(parameters).items()}
     renderer = camera = None
@@ -111,7 +114,7 @@ def run(law, snapshots=None):
             raise RuntimeError(f"controller {status} at t = {t:.3f} s")
         sim.command(controller.command)
         sim.step()
-        if t >= turn_start:
+        if t >= turning:
             grasp = np.asarray(sim.measurement.grasp_wrench)
             peak_force = max(peak_force, np.linalg.norm(grasp[:3]))
             peak_torque = max(peak_torque, np.linalg.norm(grasp[3:]))

@@ -79,7 +79,7 @@ class DoorTrajectory {
 
   // Pre-grasp -> grasp along the push direction, elapsed from the start of the insertion.
   Status insertion(Scalar elapsed, Pose<Scalar>& pose, Twist<Scalar>& twist) const noexcept {
-    if (!valid()) return fail(twist, Status::InvalidConfiguration);
+    if (!valid()) return detail::at_rest(twist, Status::InvalidConfiguration);
     return minimum_jerk_pose(pregrasp_pose(), grasp_pose(), elapsed, parameters_.insert_duration, pose,
                              twist);
   }
@@ -101,9 +101,9 @@ class DoorTrajectory {
   // before the press has ended (when the latch lets go early); both rates then add.
   Status door_arc(Scalar press_elapsed, Scalar swing_elapsed, Pose<Scalar>& pose,
                   Twist<Scalar>& twist) const noexcept {
-    if (!valid()) return fail(twist, Status::InvalidConfiguration);
+    if (!valid()) return detail::at_rest(twist, Status::InvalidConfiguration);
     if (!std::isfinite(press_elapsed) || !std::isfinite(swing_elapsed))
-      return fail(twist, Status::NonFiniteInput);
+      return detail::at_rest(twist, Status::NonFiniteInput);
     return door_arc(lever_profile(press_elapsed), swing_elapsed, pose, twist);
   }
 
@@ -111,9 +111,9 @@ class DoorTrajectory {
   // profile after the latch has let go).
   Status door_arc(const detail::MinimumJerk<Scalar>& lever, Scalar swing_elapsed, Pose<Scalar>& pose,
                   Twist<Scalar>& twist) const noexcept {
-    if (!valid()) return fail(twist, Status::InvalidConfiguration);
+    if (!valid()) return detail::at_rest(twist, Status::InvalidConfiguration);
     if (!std::isfinite(lever.progress) || !std::isfinite(lever.rate) || !std::isfinite(swing_elapsed))
-      return fail(twist, Status::NonFiniteInput);
+      return detail::at_rest(twist, Status::NonFiniteInput);
     const detail::MinimumJerk<Scalar> swing = door_profile(swing_elapsed);
     pose = door_.grasp_pose(lever.progress, swing.progress);
     twist = door_.grasp_twist(lever.progress, swing.progress, lever.rate, swing.rate);
@@ -125,11 +125,6 @@ class DoorTrajectory {
   }
 
  private:
-  static Status fail(Twist<Scalar>& twist, Status status) noexcept {
-    twist.setZero();
-    return status;
-  }
-
   Door<Scalar> door_;
   Parameters parameters_;
   Validation validation_;

@@ -11,16 +11,25 @@
 
 namespace vamm {
 
+namespace detail {
+
+// A planner that cannot answer leaves the reference at rest: zero twist, and the status that says why.
+template <typename Scalar_>
+Status at_rest(Twist<Scalar_>& twist, Status status) noexcept {
+  twist.setZero();
+  return status;
+}
+
+}  // namespace detail
+
 // A minimum-jerk move between two poses: the position along the straight line, the orientation along
 // the shortest rotation, q(s) = exp(s v) (x) q_from with v the rotation vector of q_to (x) q_from^-1, so
 // that omega = s' v exactly.
 template <typename Scalar_>
 Status minimum_jerk_pose(const Pose<Scalar_>& from, const Pose<Scalar_>& to, Scalar_ elapsed,
                          Scalar_ duration, Pose<Scalar_>& pose, Twist<Scalar_>& twist) noexcept {
-  if (!from.is_finite() || !to.is_finite() || !std::isfinite(elapsed) || !std::isfinite(duration)) {
-    twist.setZero();
-    return Status::NonFiniteInput;
-  }
+  if (!from.is_finite() || !to.is_finite() || !std::isfinite(elapsed) || !std::isfinite(duration))
+    return detail::at_rest(twist, Status::NonFiniteInput);
   const detail::MinimumJerk<Scalar_> m = detail::minimum_jerk(elapsed, duration);
   const Vector3<Scalar_> offset = to.position - from.position;
   const Vector3<Scalar_> rotation =

@@ -72,7 +72,7 @@ class ValveTrajectory {
 
   // Pre-grasp -> grasp along -s, elapsed from the start of the insertion.
   Status insertion(Scalar elapsed, Pose<Scalar>& pose, Twist<Scalar>& twist) const noexcept {
-    if (!valid()) return fail(twist, Status::InvalidConfiguration);
+    if (!valid()) return detail::at_rest(twist, Status::InvalidConfiguration);
     return minimum_jerk_pose(pregrasp_pose(), grasp_pose(), elapsed, parameters_.insert_duration, pose,
                              twist);
   }
@@ -85,8 +85,8 @@ class ValveTrajectory {
 
   // The gripper frame carried by the rim about the stem, turn_elapsed from the start of the turn.
   Status turn(Scalar turn_elapsed, Pose<Scalar>& pose, Twist<Scalar>& twist) const noexcept {
-    if (!valid()) return fail(twist, Status::InvalidConfiguration);
-    if (!std::isfinite(turn_elapsed)) return fail(twist, Status::NonFiniteInput);
+    if (!valid()) return detail::at_rest(twist, Status::InvalidConfiguration);
+    if (!std::isfinite(turn_elapsed)) return detail::at_rest(twist, Status::NonFiniteInput);
     const detail::MinimumJerk<Scalar> angle = turn_profile(turn_elapsed);
     pose = valve_.grasp_pose(angle.progress);
     twist = valve_.grasp_twist(angle.progress, angle.rate);
@@ -96,11 +96,6 @@ class ValveTrajectory {
   Scalar total_duration() const noexcept { return parameters_.insert_duration + parameters_.turn_duration; }
 
  private:
-  static Status fail(Twist<Scalar>& twist, Status status) noexcept {
-    twist.setZero();
-    return status;
-  }
-
   Valve<Scalar> valve_;
   Parameters parameters_;
   Validation validation_;
