@@ -19,6 +19,12 @@
   squeeze; 0.25 s is that travel and the build-up of the grip force. An instant full-strength weld
   instead stops at once whatever relative motion the tool still has (a few cm/s and deg/s on arrival),
   and that showed as 10 ms spikes of 20-40 N and up to 20 N m on engagement.
+  vamm_grip_holding_force 235 N: the pads hold the bar by friction, two pads at the 2F-85's largest grip
+  force of 235 N with a friction coefficient of 0.5 (rubber pads on painted or brushed steel, dry: 0.5-0.8;
+  the low end, as a grip is rated) carry 2 x 0.5 x 235 N. A weld force above that (times the grip's
+  strength while it closes) makes the grasp slip: the harness lets the weld go. The torque is not
+  limited: a grip's torque capacity depends on the pads' contact patch and the axis, which the weld does
+  not model. The door experiments stay far below it (their peaks are tens of newtons).
 -->
 <mujoco model="vamm_grasp">
   <contact>
@@ -26,6 +32,7 @@
   </contact>
   <custom>
     <numeric name="vamm_grip_closing_time" data="0.25"/>
+    <numeric name="vamm_grip_holding_force" data="235"/>
   </custom>
   <equality>
     <weld name="grasp" body1="tool" body2="lever" active="false" solref="0.01 1"/>

@@ -248,6 +248,8 @@ void Simulation::bind_grasp() {
   grasp_tolerance_distance_ = tolerance[0];
   grasp_tolerance_rotation_ << tolerance[1], tolerance[2], tolerance[3];
   set_grip_closing_time(numeric(physics_, "vamm_grip_closing_time", 1)[0]);
+  if (physics_.id(mjOBJ_NUMERIC, "vamm_grip_holding_force") >= 0)
+    set_grip_holding_force(numeric(physics_, "vamm_grip_holding_force", 1)[0]);
   for (int i = 0; i < 2; ++i) {
     grasp_solref_[i] = m->eq_solref[mjNREF * grasp_eq_ + i];
     grasp_impedance_[i] = m->eq_solimp[mjNIMP * grasp_eq_ + i];
@@ -385,6 +387,7 @@ void Simulation::clear_history() {
     m->eq_active[grasp_eq_] = 0;
     scale_grip(1.0);
   }
+  grasp_slipped_ = false;
   base_rate_targets_.setZero();
   arm_velocity_targets_.setZero();
   applied_wrench_.setZero();
@@ -456,6 +459,7 @@ void Simulation::step() {
     physics_.step_kinematics();
     update_latch();
   }
+  slip_if_overloaded();
 }
 
 // At the current state (kinematics fresh): environment forces, servo targets, the arm's feedforward.
@@ -759,6 +763,7 @@ Vector3 Simulation::grasp_rotation() const {
 bool Simulation::try_grasp() {
   if (!has_grasp()) return false;
   if (grasped()) return true;
+  if (grasp_slipped_) return false;
   if (grasp_distance() > grasp_tolerance_distance_) return false;
   if ((grasp_rotation().cwiseAbs().array() > grasp_tolerance_rotation_.array()).any()) return false;
   // Hold the relative pose found now (the grasped body in the tool body's frame, MuJoCo's weld relpose),
@@ -806,9 +811,11 @@ void Simulation::set_grip_closing_time(double seconds) {
 // times the force of the full grip in the same state. (Scaling d alone would leave d b and d k, and with
 // them the hold on the relative velocity, at full strength.) s is floored at 2e-4, above MuJoCo's
 // smallest impedance mjMINIMP = 1e-4.
-void Simulation::update_grip() {
+void Simulation::update_grip() { scale_grip(weld_strength()); }
+
+double Simulation::weld_strength() const {
   constexpr double kWeakestGrip = 2e-4;
-  scale_grip(std::max(grip_strength(), kWeakestGrip));
+  return std::max(grip_strength(), kWeakestGrip);
 }
 
 void Simulation::scale_grip(double strength) {
@@ -819,6 +826,22 @@ void Simulation::scale_grip(double strength) {
   impedance[1] = strength * grasp_impedance_[1];
   reference[0] = grasp_solref_[0] / strength;
   reference[1] = grasp_solref_[1] * std::sqrt(strength);
+}
+
+void Simulation::set_grip_holding_force(double newtons) {
+  if (!(newtons > 0.0))
+    throw SimulationError("'" + physics_.source() + "': grip holding force " + std::to_string(newtons) +
+                          " N must be > 0 (infinity: a grip that never slips)");
+  grip_holding_force_ = newtons;
+}
+
+// Friction between the pads and the bar carries the load: at most the holding force at full strength,
+// and in proportion while the fingers close (the weld's force scales with the strength too).
+void Simulation::slip_if_overloaded() {
+  if (!grasped()) return;
+  if (!(measurement_.grasp_wrench.head<3>().norm() > weld_strength() * grip_holding_force_)) return;
+  release_grasp();
+  grasp_slipped_ = true;
 }
 
 void Simulation::release_grasp() {

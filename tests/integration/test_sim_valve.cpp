@@ -3,7 +3,9 @@
 // running friction and damping, and a grasp on the rim that engages only within the capture tolerance.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "grasp_configuration.hpp"
@@ -137,4 +139,91 @@ TEST_CASE("the grasp engages on the rim only within 1 cm of its frame and holds 
   CHECK(sim.grasped());
   CHECK(std::abs(sim.valve_angle()) < 0.01);
   CHECK(sim.grasp_distance() < 0.01);
+}
+
+namespace {
+
+// The base backs away along the stem at 5 cm/s from a full grip on the rim, for `steps` periods; returns
+// the largest weld force measured while grasped.
+double back_away(Simulation& sim, int steps) {
+  double peak = 0.0;
+  for (int i = 0; i < steps && sim.grasped(); ++i) {
+    sim.set_base_rates(Eigen::Vector3d(-0.05, 0.0, 0.0));
+    sim.step();
+    peak = std::max(peak, sim.measurement().grasp_wrench.head<3>().norm());
+  }
+  return peak;
+}
+
+void grasp_at_full_strength(Simulation& sim, const vamm::sim::Coordinates& q) {
+  sim.reset(q);
+  REQUIRE(sim.try_grasp());
+  for (int i = 0; i < 400; ++i) sim.step();  // past the 0.25 s closing time
+  REQUIRE(sim.grip_strength() == Approx(1.0));
+}
+
+}  // namespace
+
+TEST_CASE("the grip slips when the weld's force exceeds its holding force, and stays open until reset") {
+  Simulation sim(vamm::sim::SceneSpec::valve_turning(), options());
+  // valve_grasp.xml's figure: two pads, friction 0.5, the 2F-85's 235 N grip.
+  CHECK(sim.grip_holding_force() == 235.0);
+  CHECK(Simulation(vamm::sim::SceneSpec::door_opening(), options()).grip_holding_force() == 235.0);  // grasp.xml
+  const vamm::sim::Coordinates q = vamm::sim::testing::grasp_configuration(sim, Eigen::Vector2d(0.1, 0.0));
+
+  // The load backing away builds without a holding limit: its peak is the reference for the limit.
+  sim.set_grip_holding_force(std::numeric_limits<double>::infinity());
+  grasp_at_full_strength(sim, q);
+  const double peak = back_away(sim, 1000);
+  REQUIRE(sim.grasped());
+  REQUIRE(peak > 20.0);
+
+  // A holding force above that peak keeps the grasp through the same motion.
+  sim.set_grip_holding_force(1.2 * peak);
+  grasp_at_full_strength(sim, q);
+  back_away(sim, 1000);
+  CHECK(sim.grasped());
+  CHECK_FALSE(sim.grasp_slipped());
+
+  // Half of it: the grip lets go at the first measurement above the holding force, not before.
+  const double holding = 0.5 * peak;
+  sim.set_grip_holding_force(holding);
+  grasp_at_full_strength(sim, q);
+  double last_held = 0.0;
+  for (int i = 0; i < 1000 && sim.grasped(); ++i) {
+    last_held = sim.measurement().grasp_wrench.head<3>().norm();
+    sim.set_base_rates(Eigen::Vector3d(-0.05, 0.0, 0.0));
+    sim.step();
+  }
+  REQUIRE(sim.grasp_slipped());
+  CHECK_FALSE(sim.grasped());
+  CHECK(last_held <= holding);
+  CHECK(sim.measurement().grasp_wrench.head<3>().norm() > holding);
+  // Lost, it is not caught again, even with the tool put back on the rim...
+  sim.set_auto_grasp(true);
+  const mjModel* m = sim.physics().model();
+  sim.physics().data()->qpos[m->jnt_qposadr[joint_of(sim, "base_x")]] = q(0);
+  sim.physics().synchronize();
+  REQUIRE(sim.grasp_distance() < 0.008);  // within the capture tolerance
+  sim.set_base_rates(Eigen::Vector3d::Zero());
+  sim.step();
+  CHECK_FALSE(sim.grasped());
+  CHECK_FALSE(sim.try_grasp());
+  // ...until a reset.
+  sim.reset(q);
+  CHECK_FALSE(sim.grasp_slipped());
+  CHECK(sim.try_grasp());
+}
+
+TEST_CASE("a grip holding force that is not positive is refused with the value named") {
+  Simulation sim(vamm::sim::SceneSpec::valve_turning(), options());
+  for (double bad : {0.0, -10.0, std::nan("")}) {
+    try {
+      sim.set_grip_holding_force(bad);
+      FAIL("accepted " << bad);
+    } catch (const vamm::sim::SimulationError& error) {
+      CHECK_THAT(error.what(), Catch::Contains("grip holding force") && Catch::Contains(std::to_string(bad)));
+    }
+  }
+  CHECK(sim.grip_holding_force() == 235.0);
 }

@@ -124,3 +124,18 @@ def test_a_moved_valve_stands_where_its_placement_puts_it():
     p.hub_position, p.yaw = np.array([1.1, -0.2, 1.05]), 3.0
     to_grasp = np.linalg.norm(sim.tool_pose[0] - vamm.Valve(p).grasp_position(0.0))
     np.testing.assert_allclose(sim.grasp_distance, to_grasp, atol=1e-12)
+
+
+def test_the_grips_holding_force_is_the_grasp_files_and_bad_values_are_refused():
+    for scene, model in (("valve", "valve_grasp.xml"), ("door", "grasp.xml")):
+        root = ET.parse(pathlib.Path(vs.models_dir()) / model).getroot()
+        stated = float(root.find("custom/numeric[@name='vamm_grip_holding_force']").get("data"))
+        sim = vs.load(scene)
+        assert sim.grip_holding_force == stated
+        assert not sim.grasp_slipped
+    sim.grip_holding_force = math.inf  # a grip that never slips
+    assert sim.grip_holding_force == math.inf
+    for bad in (0.0, -5.0, math.nan):
+        with pytest.raises(vs.SimulationError, match="grip holding force"):
+            sim.grip_holding_force = bad
+    assert sim.grip_holding_force == math.inf

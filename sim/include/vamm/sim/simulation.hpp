@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
@@ -251,6 +252,15 @@ class Simulation {
   double grip_strength() const;
   double grip_closing_time() const noexcept { return grip_closing_time_; }
   void set_grip_closing_time(double seconds);  // throws SimulationError unless finite and >= 0
+  // The grip holds by friction: the fingers' pads carry at most the holding force (N; the scene's
+  // optional vamm_grip_holding_force, +infinity without it) times the grip's strength. When the weld's
+  // force on the tool exceeds that at a control period's measurement, the grasp slips: the weld lets go
+  // and stays open (try_grasp() and the auto grasp refuse) until the next reset, as a gripper that
+  // has lost its hold does not catch it again by itself. The weld's torque is not limited (see
+  // grasp.xml).
+  double grip_holding_force() const noexcept { return grip_holding_force_; }
+  void set_grip_holding_force(double newtons);  // throws SimulationError unless > 0 (infinity allowed)
+  bool grasp_slipped() const noexcept { return grasp_slipped_; }
   // Engage the grasp by itself as soon as the tool comes within tolerance.
   void set_auto_grasp(bool enabled) { auto_grasp_ = enabled; }
 
@@ -289,7 +299,9 @@ class Simulation {
   void clear_history();
   void before_dynamics();
   void update_grip();
+  double weld_strength() const;  // the grip's strength as the weld applies it (floored above 0)
   void scale_grip(double strength);
+  void slip_if_overloaded();
   void after_dynamics(bool last_of_period);
   void update_latch();
   void measure();
@@ -355,6 +367,8 @@ class Simulation {
   double grasp_solref_[2] = {0.0, 0.0};     // the weld's solref time constant, damping ratio at full strength
   double grasp_impedance_[2] = {0.0, 0.0};  // and its solimp d_min, d_max (grasp.xml)
   double grasp_engaged_at_ = 0.0;
+  double grip_holding_force_ = std::numeric_limits<double>::infinity();
+  bool grasp_slipped_ = false;
 };
 
 }  // namespace vamm::sim
