@@ -513,3 +513,43 @@ def test_the_door_sensing_variants_remove_one_error_source_each():
         assert errors.com_offset == expect_model * default.model_errors.com_offset
     with pytest.raises(ValueError, match="no_such"):
         door.sensing_options("no_such")
+
+
+def grasp_holding_force(source_dir, model):
+    """vamm_grip_holding_force as the grasp file states it, parsed here."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(source_dir / "sim" / "models" / model).getroot()
+    return float(root.find("custom/numeric[@name='vamm_grip_holding_force']").get("data"))
+
+
+def test_valve_schema_the_grips_slip_and_the_laws_ordering(tmp_path, source_dir):
+    summary = experiments.run("valve", tmp_path, trials=2, seed=3, jobs=2, progress=False)
+    on_disk = json.loads((tmp_path / "valve.json").read_text())
+    assert on_disk["trials"] == 2 and on_disk["turn_deg"] == 90.0
+    holding = grasp_holding_force(source_dir, "valve_grasp.xml")
+    assert on_disk["holding_force_n"] == holding
+    config = common.load_config()["valve"]
+    for drawn in on_disk["trial_valves"]:
+        assert config["friction_range_nm"][0] <= drawn["friction_nm"] <= config["friction_range_nm"][1]
+        assert config["radius_error_range_m"][0] <= drawn["radius_error_m"] <= config["radius_error_range_m"][1]
+    for law in ("position_control", "fixed", "variable"):
+        for key in ("valve_deg", "peak_force_n", "peak_torque_nm", "planned_gap_mm"):
+            assert is_pair(on_disk[law][key]), (law, key)
+        for run in summary[law]["per_trial"]:
+            # The grip lets go exactly when the weld's force passes the holding force of the XML.
+            assert run["slipped"] == (run["peak_force_n"] > holding), (law, run)
+            assert run["grasp_engaged"]
+    fixed, variable, stiff = (summary[law] for law in ("fixed", "variable", "position_control"))
+    assert fixed["success_rate"] == 1.0 and variable["success_rate"] == 1.0
+    # Compliance keeps the force near the valve's resistance at the rim (friction / radius, 8-16 N) ...
+    assert variable["peak_force_n"][0] < fixed["peak_force_n"][0] < stiff["peak_force_n"][0]
+    assert variable["peak_force_n"][0] < 2.0 * 2.0 / 0.125
+    # ... where holding the planned circle stiffly loads the grasp at least 5 times more.
+    assert stiff["peak_force_n"][0] > 5.0 * fixed["peak_force_n"][0]
+    for law in ("position_control", "fixed", "variable"):
+        with np.load(tmp_path / "logs" / "valve" / f"{law}_trial0.npz") as log:
+            assert log["q"].shape == (len(log["t"]), 10)
+    assert (tmp_path / "fig_valve_turn.png").stat().st_size > 10_000
+    table = experiments.table("valve", summary)
+    assert "variable admittance" in table and f"{holding:g} N" in table

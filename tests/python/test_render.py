@@ -118,3 +118,19 @@ def test_door_snapshots_are_taken_at_the_phase_boundaries():
     rows, labels = video.phase_boundaries({"phase": phase, "t": t})
     assert rows == [0, 5, 8, 10, 14, 19]
     assert labels[1].startswith("A/B") and labels[4].startswith("D/E") and labels[-1].startswith("final")
+
+
+def test_a_valve_log_replays_the_wheel_turned_where_the_library_puts_its_rim():
+    import vamm
+
+    q0 = np.asarray(vamm_sim.Simulation.paper_q0())
+    log = {"t": np.array([[0.0], [1.0]]), "q": np.vstack([q0, q0]), "valve": np.array([[0.0], [1.2]])}
+    replay = video.Replay("valve", log, width=320, height=320)
+    still, turned = replay.frames([0, 1])
+    changed = np.any(still != turned, axis=2)
+    assert changed.sum() > 200
+    # The rim's top (the grasp point at 0) left its pixel, and the wheel came to where vamm.Valve turns it.
+    valve = vamm.Valve()
+    for angle in (0.0, 1.2):
+        column, row = project(replay.camera, valve.grasp_position(angle), 320, 320)
+        assert changed[int(row) - 3:int(row) + 4, int(column) - 3:int(column) + 4].any(), angle

@@ -1,6 +1,6 @@
 """The paper's Sec. 4 experiments in the MuJoCo harness: ``estimation`` (Table 3, Figs. 7-8),
 ``tracking`` (Table 1, Figs. 3-5), ``hand-guiding`` (Table 4, Figs. 9-11) and ``door`` (Table 5,
-Figs. 13-15). Each writes ``<out>/<name>.json``, per-trial logs (NPZ) and PNG figures, and returns its
+Figs. 13-15), and beyond the paper ``valve`` (a handwheel turned a quarter turn under the three laws). Each writes ``<out>/<name>.json``, per-trial logs (NPZ) and PNG figures, and returns its
 summary. Trials run through any ``concurrent.futures.Executor`` (a process pool by default); the same
 seed gives the same results whatever the executor. Parameters: ``config.py`` next to this file.
 
@@ -13,13 +13,14 @@ import pathlib
 
 from . import common
 
-NAMES = ["estimation", "tracking", "hand-guiding", "door"]
+NAMES = ["estimation", "tracking", "hand-guiding", "door", "valve"]
 
 
 def _module(name):
-    from . import door, estimation, hand_guiding, tracking
+    from . import door, estimation, hand_guiding, tracking, valve
 
-    return {"estimation": estimation, "tracking": tracking, "hand-guiding": hand_guiding, "door": door}[name]
+    return {"estimation": estimation, "tracking": tracking, "hand-guiding": hand_guiding, "door": door,
+            "valve": valve}[name]
 
 
 def default_trials(name, config):

@@ -213,4 +213,31 @@ CONFIG = {
         # b_min = 2.5. None by default: the paper's laws.
         "admittance": {},
     },
+    "valve": {
+        # Beyond the paper: turning the harness's handwheel (valve.xml, a DN50 gate valve's 250 mm wheel)
+        # open by a quarter turn, the controller on the joint-torque estimate as in every experiment.
+        "trials": 4,
+        "turn_deg": 90.0,  # a quarter turn on one grasp (one grasp turns at most half a revolution)
+        "turn_duration_s": 6.0,  # 15 deg/s: 33 mm/s at the rim, a deliberate hand's pace
+        # Before the turn: at rest for the tare, the free move from q0 to the pre-grasp pose 0.1 m off the
+        # rim (minimum jerk), the insertion (ValveTrajectoryParameters: 2 s), then the grip's 0.25 s
+        # closing and a settle; after it, a hold at the turned pose.
+        "rest_s": 1.0,
+        "approach_s": 1.5,
+        "settle_s": 0.5,
+        "hold_s": 1.0,
+        "tare_window_s": [0.3, 0.8],  # as [hand_guiding]: after the estimator's low-pass settles from rest
+        # The base holds its pose while the arm turns the wheel.
+        "base_rows": [0, 1, 2],
+        # Per trial, uniform: the valve's running friction (valve.xml's 1.5 N m, 12 N at the rim, +-1/3:
+        # packing tightness and stem grease vary that much between valves of one size), and how much too
+        # large the robot's estimate of the rim radius is: 1-3 cm, a wheel size off by one step (EN 12570's
+        # 250 mm against 280-300 mm) when the radius is read from a distance. The hub is placed so that the
+        # seen grasp point is right; the planned circle then leaves the true one by sqrt(2) times the
+        # error at a quarter turn.
+        "friction_range_nm": [1.0, 2.0],
+        "radius_error_range_m": [0.01, 0.03],
+        # Success: the grasp kept and at least this share of the planned turn reached.
+        "success_turn_fraction": 0.8,
+    },
 }

@@ -28,11 +28,13 @@ SHOWN = {
     "door": ("door", "scenario1_trial0"),
     "tracking": ("tracking", "scenario1_trial0"),
     "hand-guiding": ("hand_guiding", "translational_variable_trial0"),
+    "valve": ("valve", "variable_trial0"),
 }
 CAMERAS = {
     "door": dict(lookat=(1.4, 0.1, 0.6), distance=3.9, azimuth=32.0, elevation=-26.0),
     "tracking": dict(lookat=(0.3, 0.1, 0.5), distance=3.0, azimuth=35.0, elevation=-30.0),
     "hand-guiding": dict(lookat=(0.4, 0.0, 0.6), distance=2.2, azimuth=45.0, elevation=-20.0),
+    "valve": dict(lookat=(0.7, 0.0, 1.0), distance=1.3, azimuth=40.0, elevation=-15.0),
 }
 
 
@@ -47,9 +49,11 @@ def load_log(path):
 
 
 def scene_of(experiment, log, config):
-    """The scene the trial ran in: the door scene with the trial's box, or the WMM alone."""
+    """The scene the trial ran in: the door scene with the trial's box, the valve, or the WMM alone."""
     import vamm.sim
 
+    if experiment == "valve":
+        return vamm.sim.load("valve")
     if experiment != "door":
         return vamm.sim.load("hand_guiding")
     scene = vamm.sim.SceneSpec.door_opening()
@@ -62,8 +66,8 @@ def scene_of(experiment, log, config):
 
 
 class Replay:
-    """Renders the states of a trial log: q (and door, lever when logged) set into the renderer's copy
-    of the scene."""
+    """Renders the states of a trial log: q (and door, lever or valve when logged) set into the renderer's
+    copy of the scene."""
 
     def __init__(self, experiment, log, config=None, width=400, height=300, camera=None):
         import vamm.render
@@ -87,6 +91,8 @@ class Replay:
         if "door" in self.log and self.sim.has_door:
             self.renderer.set_joint("door_hinge", float(self.log["door"][index, 0]))
             self.renderer.set_joint("lever_hinge", float(self.log["lever"][index, 0]))
+        if "valve" in self.log and self.sim.has_valve:
+            self.renderer.set_joint("valve_stem", float(self.log["valve"][index, 0]))
         return self.renderer.render(self.camera)
 
     def frames(self, indices):
@@ -194,6 +200,7 @@ def make_video(experiment, out, fps=8.0, speed=2.0, width=400, height=300, confi
     rows, labels = phase_boundaries(log) if experiment == "door" else even_instants(log)
     title = {"door": "Door opening, scenario 1: snapshots at the phase boundaries (cf. Fig. 12)",
              "tracking": "Dual-trajectory tracking, scenario 1",
-             "hand-guiding": "Hand guiding, variable admittance, translational push"}[experiment]
+             "hand-guiding": "Hand guiding, variable admittance, translational push",
+             "valve": "Valve turning, variable admittance"}[experiment]
     strip = write_strip(replay.frames(rows), labels, video / f"{stem}_snapshots.png", title)
     return gif, strip, len(indices)
