@@ -296,12 +296,13 @@ void bind_simulation(py::module_& m) {
                     "a negative or non-finite value raises SimulationError.")
       .def_property_readonly("grip_strength", &Simulation::grip_strength,
                              "The grip's strength in [0, 1] (minimum-jerk over the closing time); 0 when not grasped.")
-      .def_property("grip_holding_force", &Simulation::grip_holding_force, &Simulation::set_grip_holding_force,
-                    "N: the largest weld force the grip holds (times its strength) before it slips; the scene's "
-                    "vamm_grip_holding_force, inf without it. Not > 0 raises SimulationError.")
+      .def_property("grip_holding_force", &Simulation::grip_holding_force,
+                    &Simulation::set_grip_holding_force,
+                    "N: the largest weld force the grip holds (times its strength) before it slips; the "
+                    "scene's vamm_grip_holding_force, inf without it. Not > 0 raises SimulationError.")
       .def_property_readonly("grasp_slipped", &Simulation::grasp_slipped,
-                             "The grasp slipped (its weld force exceeded the holding force); it stays open until "
-                             "reset.")
+                             "The grasp slipped (its weld force exceeded the holding force); it stays open "
+                             "until reset.")
       .def_property_readonly("base_obstacle_clearance", &Simulation::base_obstacle_clearance)
       .def_property_readonly("geometry", &Simulation::geometry)
       .def_property_readonly("timestep", [](const Simulation& sim) { return sim.physics().timestep(); })

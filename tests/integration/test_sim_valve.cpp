@@ -168,7 +168,8 @@ TEST_CASE("the grip slips when the weld's force exceeds its holding force, and s
   Simulation sim(vamm::sim::SceneSpec::valve_turning(), options());
   // valve_grasp.xml's figure: two pads, friction 0.5, the 2F-85's 235 N grip.
   CHECK(sim.grip_holding_force() == 235.0);
-  CHECK(Simulation(vamm::sim::SceneSpec::door_opening(), options()).grip_holding_force() == 235.0);  // grasp.xml
+  // grasp.xml, the door's, states the same gripper.
+  CHECK(Simulation(vamm::sim::SceneSpec::door_opening(), options()).grip_holding_force() == 235.0);
   const vamm::sim::Coordinates q = vamm::sim::testing::grasp_configuration(sim, Eigen::Vector2d(0.1, 0.0));
 
   // The load backing away builds without a holding limit: its peak is the reference for the limit.

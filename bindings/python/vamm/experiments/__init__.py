@@ -1,8 +1,9 @@
 """The paper's Sec. 4 experiments in the MuJoCo harness: ``estimation`` (Table 3, Figs. 7-8),
 ``tracking`` (Table 1, Figs. 3-5), ``hand-guiding`` (Table 4, Figs. 9-11) and ``door`` (Table 5,
-Figs. 13-15), and beyond the paper ``valve`` (a handwheel turned a quarter turn under the three laws). Each writes ``<out>/<name>.json``, per-trial logs (NPZ) and PNG figures, and returns its
-summary. Trials run through any ``concurrent.futures.Executor`` (a process pool by default); the same
-seed gives the same results whatever the executor. Parameters: ``config.py`` next to this file.
+Figs. 13-15), and beyond the paper ``valve`` (a handwheel turned a quarter turn under the three laws).
+Each writes ``<out>/<name>.json``, per-trial logs (NPZ) and PNG figures, and returns its summary.
+Trials run through any ``concurrent.futures.Executor`` (a process pool by default); the same seed gives
+the same results whatever the executor. Parameters: ``config.py`` next to this file.
 
     from vamm.experiments import run, run_door_sweep
     summary = run("door", "results", trials=4, seed=1, executor=my_cluster_executor)
