@@ -41,6 +41,7 @@ py::dict result_to_dict(const DoorTrialResult& result) {
   d["planned_path"] = trial_log::stack(result.planned_path);
   d["torque_offset"] = result.torque_offset;
   d["grasped_seen"] = result.grasped;
+  d["grasp_slipped"] = result.grasp_slipped;
   d["grasp_attempts"] = result.grasp_attempts;
   d["latch_released"] = result.latch_released;
   d["final_phase"] = result.final_phase;
@@ -130,8 +131,8 @@ void bind_door_trial(py::module_& m) {
       "One door trial (Sec. 4.3, phases A-E) all in C++: resets the simulation to config.start, runs\n"
       "until the sequencer ends it or duration_limit passes. Returns run_trial's log as numpy arrays\n"
       "plus phase (index in '-ABCDE'), lever_settled (1/0), planned_path, torque_offset, grasped_seen,\n"
-      "grasp_attempts, latch_released, final_phase, max_door_angle, min_clearance, success (Table 5's\n"
-      "criteria), replanned and replan_door_angle (rad; NaN without a re-plan).");
+      "grasp_slipped, grasp_attempts, latch_released, final_phase, max_door_angle, min_clearance,\n"
+      "success (Table 5's criteria), replanned and replan_door_angle (rad; NaN without a re-plan).");
 #else
   (void)m;
 #endif

@@ -85,7 +85,28 @@ TEST_CASE("a default door trial in C++ opens the door by Table 5's criteria") {
   REQUIRE(last_b > 0);
   const Eigen::Vector3d reference = log.reference_pose[std::size_t(last_b)].head<3>();
   CHECK((reference - true_door.grasp_position(0.0, 0.0)).norm() < 1e-6);
+  CHECK_FALSE(result.grasp_slipped);  // the weld's 10 N stay far below the grip's 235 N
   CHECK(result.success());
+}
+
+TEST_CASE("a grip that slips fails the door trial: the weld lets go and Table 5's success is lost") {
+  Simulation sim = door_scene(3);
+  // A grip holding 3 N against the default trial's push (the weld carries 9-10 N through D-E) slips.
+  sim.set_grip_holding_force(3.0);
+  DoorTrialConfig config = DoorTrialConfig::paper();
+  config.duration_limit = 30.0;  // past the default trial's end (28.7 s), short of the full limit
+  const vamm::sim::DoorTrialResult result = vamm::sim::run_door_trial(sim, config);
+  const vamm::sim::TrialLog& log = result.log;
+  CHECK(result.grasped);
+  CHECK(result.grasp_slipped);
+  CHECK(sim.grasp_slipped());
+  // The scene's weld engaged, then let go and stayed open.
+  const auto engaged = std::find(log.grasped.begin(), log.grasped.end(), 1);
+  REQUIRE(engaged != log.grasped.end());
+  const auto lost = std::find(engaged, log.grasped.end(), 0);
+  REQUIRE(lost != log.grasped.end());
+  CHECK(std::count(lost, log.grasped.end(), 1) == 0);
+  CHECK_FALSE(result.success());
 }
 
 TEST_CASE("a door trial refuses a bad configuration, naming the field") {

@@ -142,7 +142,7 @@ def phase_order(phases):
 
 
 def test_the_cpp_trial_meets_the_success_criteria(trials):
-    cfg, cpp, _ = trials
+    cfg, cpp, python = trials
     assert cpp["status"] == vamm.Status.OK and not cpp["diverged"], cpp["message"]
     assert cpp["final_phase"] == vamm.DoorPhase.DONE
     phase = cpp["phase"].astype(int)
@@ -152,6 +152,7 @@ def test_the_cpp_trial_meets_the_success_criteria(trials):
     assert cpp["door_angle"].max() >= np.radians(cfg["door"]["success_door_angle_deg"])
     assert cpp["clearance"].min() > 0.0  # the base never touched the box
     assert cpp["grasped_seen"] and cpp["latch_released"] and cpp["success"]
+    assert not cpp["grasp_slipped"] and not python["metrics"]["grasp_slipped"]  # far below the 235 N grip
     assert cpp["grasp_attempts"] == 1  # the first closing engaged
     # Once engaged, the grasp holds to the end: the door was pushed open by the lever held in the gripper.
     grasped = cpp["grasped"] == 1.0

@@ -361,10 +361,12 @@ def trial(spec):
     log["tool_length"] = np.array([sim.geometry.tool_length])
     result_metrics = metrics(log, cfg)
     finished = sequencer.phase == vamm.DoorPhase.DONE
-    success = bool(finished and grasped and released
+    slipped = sim.grasp_slipped  # the grip let go above its holding force (grasp.xml)
+    success = bool(finished and grasped and not slipped and released
                    and log["door"].max() >= np.radians(dc["success_door_angle_deg"])
                    and result_metrics["min_obstacle_clearance_m"] > 0.0)
-    result_metrics.update({"grasped": grasped, "latch_released": released, "finished": finished,
+    result_metrics.update({"grasped": grasped, "grasp_slipped": slipped, "latch_released": released,
+                           "finished": finished,
                            "final_phase": str(sequencer.phase), "grasp_attempts": sequencer.grasp_attempt})
     return {"name": spec["name"], "trial": spec["trial"], "success": success, "metrics": result_metrics,
             "log": log}
@@ -606,7 +608,7 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
             block[key] = common.mean_std([r["metrics"][key] for r in mine])
         block["stop_distance_min_rad"] = min(r["metrics"]["stop_distance_min_rad"] for r in mine)
         block["base_travel_m"] = np.mean([r["metrics"]["base_travel_m"] for r in mine], axis=0).tolist()
-        failure_keys = ("grasped", "latch_released", "finished", "final_phase", "grasp_attempts")
+        failure_keys = ("grasped", "grasp_slipped", "latch_released", "finished", "final_phase", "grasp_attempts")
         block["failures"] = [{k: r["metrics"][k] for k in failure_keys} for r in mine if not r["success"]]
         block["per_trial"] = [{"trial": r["trial"], "success": bool(r["success"]),
                                **{k: r["metrics"][k] for k in PER_TRIAL_METRICS}} for r in mine]

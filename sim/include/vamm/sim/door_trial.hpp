@@ -353,6 +353,7 @@ struct DoorTrialResult {
   std::vector<Eigen::Vector2d> planned_path;    // the base path's waypoints
   ArmVector torque_offset = ArmVector::Zero();  // the joint-space tare the trial set
   bool grasped = false;
+  bool grasp_slipped = false;  // the grip let go under a force above its holding force (Simulation)
   bool latch_released = false;
   int grasp_attempts = 0;  // closings of the gripper begun (1 without a miss)
   DoorPhase final_phase = DoorPhase::Idle;
@@ -371,11 +372,11 @@ struct DoorTrialResult {
     for (double c : log.clearance) least = c < least ? c : least;
     return least;
   }
-  // Table 5's success: the task finished, grasp engaged, latch released, the door opened at least
-  // success_door_angle, and the base never touched a box.
+  // Table 5's success: the task finished, grasp engaged (and never slipped), latch released, the door
+  // opened at least success_door_angle, and the base never touched a box.
   bool success() const {
-    return final_phase == DoorPhase::Done && ok(log.status) && !log.diverged && grasped && latch_released &&
-           max_door_angle() >= success_door_angle && min_clearance() > 0.0;
+    return final_phase == DoorPhase::Done && ok(log.status) && !log.diverged && grasped && !grasp_slipped &&
+           latch_released && max_door_angle() >= success_door_angle && min_clearance() > 0.0;
   }
 };
 
@@ -441,6 +442,7 @@ DoorTrialResult run_door_trial_with(Simulation& sim, const DoorTrialConfig& conf
   }
   result.torque_offset = reference.torque_offset();
   result.grasped = reference.grasp_seen();
+  result.grasp_slipped = sim.grasp_slipped();
   result.latch_released = reference.latch_release_seen();
   result.grasp_attempts = reference.sequencer().grasp_attempt();
   result.final_phase = reference.phase();
