@@ -10,10 +10,11 @@ and runs the three laws on that same draw:
   - ``position_control``: the same controller fed a zero wrench, holding the planned circle stiffly;
   - ``fixed``: the paper's fixed admittance (Table 2's nominal gains);
   - ``variable``: the paper's variable admittance (eq. 13-17).
-The controller reads the joint-torque wrench estimate, tared at rest. The grip holds by friction up to
-the harness's holding force (grasp.xml: 235 N) and slips above it. Reported per law: the valve angle
-reached, whether the grasp slipped, the peak force and torque on the grasp (the simulator's ground truth)
-while the wheel turns, and the largest gap between the planned and the held grasp point. Success: the
+The controller reads the joint-torque wrench estimate, tared at rest, and the base holds its pose. The
+gripper closes at the end of the insertion; its grip holds by friction up to the harness's holding force
+(grasp.xml: 235 N) and slips above it. Reported per law: the valve angle reached, whether the grasp
+slipped, the peak force and torque on the grasp (the simulator's ground truth) from the grasp on, and the
+largest gap between the planned and the held grasp point. Success: the
 grasp kept and the valve turned at least the config's fraction of the planned angle."""
 
 import numpy as np
