@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstddef>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -106,6 +107,37 @@ inline std::vector<::urdf::JointConstSharedPtr> joints_between(const ::urdf::Mod
   return path;
 }
 
+// The offset of the first byte that does not belong to a well-formed UTF-8 sequence (RFC 3629: no
+// overlong forms, no surrogates, nothing above U+10FFFF), or npos for valid UTF-8. urdfdom parses with
+// TinyXML 2.6, which steps over a multi-byte character by the length its lead byte announces without
+// looking for the end of the text: a lead byte near the end makes it read past the buffer (found by
+// fuzzing). Valid UTF-8 keeps every such step inside the text, since no continuation byte is 0.
+inline std::size_t invalid_utf8_offset(const std::string& text) {
+  const auto byte = [&text](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  const auto continuation = [&](std::size_t i, unsigned char low = 0x80, unsigned char high = 0xBF) {
+    return i < text.size() && byte(i) >= low && byte(i) <= high;
+  };
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const unsigned char lead = byte(i);
+    std::size_t length = 0;
+    if (lead < 0x80) {
+      length = 1;
+    } else if (lead >= 0xC2 && lead <= 0xDF) {
+      length = continuation(i + 1) ? 2 : 0;
+    } else if (lead >= 0xE0 && lead <= 0xEF) {
+      const unsigned char low = lead == 0xE0 ? 0xA0 : 0x80, high = lead == 0xED ? 0x9F : 0xBF;
+      length = continuation(i + 1, low, high) && continuation(i + 2) ? 3 : 0;
+    } else if (lead >= 0xF0 && lead <= 0xF4) {
+      const unsigned char low = lead == 0xF0 ? 0x90 : 0x80, high = lead == 0xF4 ? 0x8F : 0xBF;
+      length = continuation(i + 1, low, high) && continuation(i + 2) && continuation(i + 3) ? 4 : 0;
+    }
+    if (length == 0) return i;
+    i += length;
+  }
+  return std::string::npos;
+}
+
 }  // namespace detail
 
 // From URDF text; `source` names it in error messages.
@@ -113,6 +145,10 @@ template <typename Scalar_ = double, int Joints_ = Eigen::Dynamic>
 LoadedChain<Scalar_, Joints_> load_chain_from_string(const std::string& xml, const std::string& root,
                                                      const std::string& tip,
                                                      const std::string& source = "<string>") {
+  const std::size_t malformed = detail::invalid_utf8_offset(xml);
+  if (malformed != std::string::npos)
+    detail::fail(source, "not UTF-8 text: byte " + std::to_string(malformed) +
+                             " does not begin a well-formed UTF-8 character (XML's default encoding)");
   const ::urdf::ModelInterfaceSharedPtr model = ::urdf::parseURDF(xml);
   if (!model) detail::fail(source, "parse failure (not a valid URDF robot description)");
   using Transform = Eigen::Transform<Scalar_, 3, Eigen::Isometry>;

@@ -41,8 +41,30 @@ TEST_CASE("a missing file is named in the error") {
 
 TEST_CASE("truncated XML and binary garbage are parse failures naming the file") {
   require_file_error("truncated.urdf", "parse failure");
-  require_file_error("binary_garbage.urdf", "parse failure");
+  // Its byte 17 (0xe7) is a 3-byte lead that 'b' follows.
+  require_file_error("binary_garbage.urdf", "not UTF-8 text: byte 17 ");
   require_string_error("", "parse failure");
+}
+
+TEST_CASE("text that is not UTF-8 is refused at the first malformed byte, before the XML parser reads it") {
+  const std::string valid = one_joint("revolute", "<axis xyz=\"0 0 1\"/>" + kLimit);
+  // RFC 3629's sequences of 2, 3 and 4 bytes (e acute, the euro sign, U+1D11E) load in a comment.
+  const std::string comment = "<!-- \xc3\xa9 \xe2\x82\xac \xf0\x9d\x84\x9e -->";
+  REQUIRE(vamm::urdf::chain_from_string(comment + valid, "base_link", "tool_frame").joints() == 1);
+  // Each malformed sequence after the 5-byte prefix "<!-- ": the offset named is the prefix's end.
+  const char* const malformed[] = {
+      "\xc3",              // a lead byte at the end of the text
+      "\xf3\xf3\xf3\xf3",  // lead bytes where continuations belong (what the fuzzer found)
+      "\x80",              // a continuation byte with no lead
+      "\xc0\xaf",          // an overlong '/'
+      "\xed\xa0\x80",      // a UTF-16 surrogate, U+D800
+      "\xf4\x90\x80\x80",  // above U+10FFFF
+      "\xff",              // never in UTF-8
+  };
+  for (const char* bytes : malformed) {
+    INFO(bytes);
+    require_string_error("<!-- " + std::string(bytes) + " -->" + valid, "not UTF-8 text: byte 5 ");
+  }
 }
 
 TEST_CASE("a floating joint is refused as unsupported, naming the joint and its type") {

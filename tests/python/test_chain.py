@@ -92,6 +92,35 @@ def test_urdf_errors_are_value_errors_naming_source_and_reason(gen3_urdf, tmp_pa
         vamm.Chain.from_urdf_string(URDF_WITH_FLOATING, "a", "b")
 
 
+# Whole characters of 1-4 bytes (A, e acute, the euro sign, U+1D11E) and bytes that break a sequence: a
+# continuation without its lead, lead bytes without their continuations, a surrogate's lead, 0xFF.
+UTF8_CHARACTERS = [b"A", b"\xc3\xa9", b"\xe2\x82\xac", b"\xf0\x9d\x84\x9e"]
+UTF8_BREAKERS = [b"\x80", b"\xc3", b"\xe2\x82", b"\xf0\x9d", b"\xed\xa0\x80", b"\xff"]
+
+
+def test_urdf_bytes_that_are_not_utf8_are_refused_where_pythons_strict_decoder_fails():
+    rng = np.random.default_rng(7)
+    valid = URDF_WITH_FLOATING.encode()
+    refused = 0
+    for _ in range(300):
+        pieces = [UTF8_CHARACTERS[rng.integers(4)] if rng.random() < 0.85 else UTF8_BREAKERS[rng.integers(6)]
+                  for _ in range(int(rng.integers(1, 5)))]
+        text = b"<!-- " + b"".join(pieces) + b" -->" + valid
+        try:
+            text.decode("utf-8")
+            first_bad = None
+        except UnicodeDecodeError as error:
+            first_bad = error.start
+        with pytest.raises(ValueError) as raised:
+            vamm.Chain.from_urdf_string(text, "a", "b")
+        if first_bad is None:
+            assert "unsupported type floating" in str(raised.value)  # parsed: the description's own error
+        else:
+            refused += 1
+            assert f"not UTF-8 text: byte {first_bad} " in str(raised.value)
+    assert 50 < refused < 250
+
+
 def test_bad_joint_vectors_are_rejected():
     chain = vamm.Chain.gen3()
     with pytest.raises(ValueError, match="7 joints"):
