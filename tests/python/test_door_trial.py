@@ -323,3 +323,15 @@ def test_the_start_tare_zeroes_the_free_tool_estimate_through_phase_a():
     untared, tared = torque_error_in_a(False), torque_error_in_a(True)
     assert tared < 0.5 * untared
     assert tared < 0.1
+
+
+def test_a_grip_too_weak_for_the_push_slips_and_fails_the_trial():
+    cfg = copy.deepcopy(experiment_config.CONFIG)
+    cfg["door"]["grip_holding_force_n"] = 3.0  # the weld carries 9-10 N through D-E
+    python = door.trial({"config": cfg, "index": INDEX, "law": LAW, "seed": SEED, "name": "scenario1",
+                         "trial": 0})
+    assert python["metrics"]["grasped"] and python["metrics"]["grasp_slipped"]
+    assert not python["success"]
+    held = np.flatnonzero(python["log"]["grasp"].any(axis=1))  # the weld's wrench: nonzero while it holds
+    assert held.size and np.all(np.diff(held) == 1)  # held once, then let go for good
+    assert held[-1] < len(python["log"]["t"]) - 1

@@ -553,3 +553,16 @@ def test_valve_schema_the_grips_slip_and_the_laws_ordering(tmp_path, source_dir)
     assert (tmp_path / "fig_valve_turn.png").stat().st_size > 10_000
     table = experiments.table("valve", summary)
     assert "variable admittance" in table and f"{holding:g} N" in table
+
+
+def test_a_20_newton_grip_holds_the_variable_laws_valve_turn_but_not_the_fixed_laws():
+    from vamm.experiments import valve
+
+    config = common.load_config()
+    config["valve"]["grip_holding_force_n"] = 20.0  # between the laws' peaks on the nominal valve
+    runs = {law: valve.turn(config, law, seed=1, friction_nm=1.5, radius_error_m=0.02)[0]
+            for law in ("fixed", "variable")}
+    for run in runs.values():
+        assert run["slipped"] == (run["peak_force_n"] > 20.0)
+    assert runs["fixed"]["slipped"] and not runs["fixed"]["success"]
+    assert not runs["variable"]["slipped"] and runs["variable"]["success"]

@@ -148,6 +148,13 @@ def start_at_paper_q0(config, seed):
     return sim, wmm, pose0[:3, 3].copy(), quat_from_matrix(pose0[:3, :3]), np.asarray(q[:2]).copy()
 
 
+def set_grip(sim, section):
+    """The grip's holding force of a config section's grip_holding_force_n (N) on the simulation; None
+    keeps the grasp file's (grasp.xml: 235 N)."""
+    if section["grip_holding_force_n"] is not None:
+        sim.grip_holding_force = float(section["grip_holding_force_n"])
+
+
 def joint_limits(config):
     """The stops as every experiment's controller keeps them ([common] joint_stop_*)."""
     import vamm

@@ -177,6 +177,10 @@ CONFIG = {
         # its torque sensing before it moves; false runs A and B's approach on the sensors' offsets.
         "tare_at_start": True,
         "success_door_angle_deg": 30.0,
+        # The grip's holding force (N) above which the grasp slips (Simulation.grip_holding_force); None
+        # keeps grasp.xml's 235 N, two pads of a 2F-85 at its largest grip and friction 0.5. A lower value
+        # studies a weaker grip: a slip fails the trial.
+        "grip_holding_force_n": None,
         # Beyond the paper, off by default (its arcs stay the plan's): re-planning the swing online. Through
         # E the robot fits the hinge to the lever axis point its held tool implies (vamm.SwingReplanner:
         # vamm.HingeEstimator on Door.lever_axis_point_held) and, once the fit is ready, re-plans the rest
@@ -237,6 +241,8 @@ CONFIG = {
         # error at a quarter turn.
         "friction_range_nm": [1.0, 2.0],
         "radius_error_range_m": [0.01, 0.03],
+        # The grip's holding force (N), as [door]'s: None keeps valve_grasp.xml's 235 N.
+        "grip_holding_force_n": None,
         # Success: the grasp kept and at least this share of the planned turn reached.
         "success_turn_fraction": 0.8,
     },

@@ -177,6 +177,7 @@ def prepare(spec):
                                             height=dc["obstacle_height_m"])]
     options = sensing_options(spec.get("sensing", "default"), dc["estimator"])
     sim = vamm.sim.load(scene, options, seed=spec["seed"])
+    common.set_grip(sim, dc)
     sim.reset(vamm.sim.Simulation.paper_q0())
     common.calibrate_sensors(sim, cfg)
     wmm = common.wmm_model(sim, cfg)

@@ -122,6 +122,7 @@ def turn(config, law, seed, friction_nm, radius_error_m, duration_s=None):
 
     vc = config["valve"]
     sim = vamm.sim.load(valve_scene(friction_nm), seed=seed)
+    common.set_grip(sim, vc)
     sim.reset(vamm.sim.Simulation.paper_q0())
     common.calibrate_sensors(sim, config)
     wmm = common.wmm_model(sim, config)
@@ -216,7 +217,7 @@ def run(cfg, out, trials, seed, executor=None, jobs=None, duration_s=None, progr
     for r in results:
         common.save_log(out / "logs" / "valve", f"{r['law']}_trial{r['trial']}", r["log"])
     summary = {"trials": trials, "turn_deg": vc["turn_deg"],
-               "holding_force_n": _holding_force(), "trial_valves": [draw(vc, s) for s in seeds]}
+               "holding_force_n": _holding_force(vc), "trial_valves": [draw(vc, s) for s in seeds]}
     for law in LAWS:
         summary[law] = law_summary([r["metrics"] for r in results if r["law"] == law])
     common.write_json(out / "valve.json", summary)
@@ -234,10 +235,13 @@ def law_summary(runs):
     return result
 
 
-def _holding_force():
+def _holding_force(vc):
+    """The grip's holding force the trials ran with: the config's, or the grasp file's."""
     import vamm.sim
 
-    return float(vamm.sim.load("valve", options="ideal").grip_holding_force)
+    sim = vamm.sim.load("valve", options="ideal")
+    common.set_grip(sim, vc)
+    return float(sim.grip_holding_force)
 
 
 def figures(logs, turning, out):
