@@ -134,12 +134,13 @@ def wmm_model(sim, config, arm=None):
                                   wheel_speed_limit=limit)
 
 
-def start_at_paper_q0(config, seed):
-    """The hand-guiding scene reset to the paper's q0, the controller's model of it, and the initial
-    EE position, orientation [w, x, y, z] and base position that the references are built on."""
+def start_at_paper_q0(config, seed, scene="hand_guiding"):
+    """The scene (a name or a SceneSpec, as vamm.sim.load takes it) reset to the paper's q0, the
+    controller's model of it, and the initial EE position, orientation [w, x, y, z] and base position
+    (x, y) that the references are built on."""
     import vamm.sim
 
-    sim = vamm.sim.load("hand_guiding", seed=seed)
+    sim = vamm.sim.load(scene, seed=seed)
     sim.reset(vamm.sim.Simulation.paper_q0())
     calibrate_sensors(sim, config)
     wmm = wmm_model(sim, config)

@@ -118,23 +118,17 @@ def turn(config, law, seed, friction_nm, radius_error_m, duration_s=None):
     """One run of `law` on a valve of running friction `friction_nm` planned with the radius
     `radius_error_m` too large; returns (metrics, log)."""
     import vamm
-    import vamm.sim
 
     vc = config["valve"]
-    sim = vamm.sim.load(valve_scene(friction_nm), seed=seed)
-    common.set_grip(sim, vc)
-    sim.reset(vamm.sim.Simulation.paper_q0())
-    common.calibrate_sensors(sim, config)
-    wmm = common.wmm_model(sim, config)
+    sim, wmm, p0, quat0, _ = common.start_at_paper_q0(config, seed, valve_scene(friction_nm))
+    common.set_grip(sim, vc)  # the holding force outlasts resets
     trajectory = vamm.ValveTrajectory(estimated_valve(radius_error_m), trajectory_parameters(vc))
     controller = controller_for(config, wmm, law)
     compliant = law_parameters(law) is not None
-    q = sim.measurement.q
-    pose = wmm.ee_pose(q)
-    start = (pose[:3, 3].copy(), common.quat_from_matrix(pose[:3, :3]))
+    start = (p0, quat0)
     controller.reset(*start)
     rows = list(vc["base_rows"])
-    base_reference, base_rate = np.asarray(q)[rows].copy(), np.zeros(len(rows))
+    base_reference, base_rate = np.asarray(sim.measurement.q)[rows].copy(), np.zeros(len(rows))
     tare = common.JointTorqueTare(vc["tare_window_s"])
     grasping = grasp_start(vc)
     dt = sim.control_period
